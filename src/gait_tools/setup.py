@@ -19,6 +19,9 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'recorder_node = gait_tools.recorder_node:main',
+            'topic_echo = gait_tools.topic_echo:main',
+            'bag_info = gait_tools.bag_info:main',
         ],
     },
 )

@@ -1,0 +1,1 @@
+"""Tools of the CPG biped: harness, search, recorder, report, inspection."""

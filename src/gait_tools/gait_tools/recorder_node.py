@@ -1,0 +1,106 @@
+"""recorder_node: records topics into a rosbag2 (MCAP) with the rosbags library.
+
+For machines without `ros2 bag record` (the PyPI wheels have no rosbag2). Subscriptions
+take the serialized bytes (`raw=True`), so each message is written as it was published,
+without a deserialize/serialize round trip. The bag is finalised (metadata.yaml written)
+at shutdown, on Ctrl-C (SIGINT) and on SIGTERM.
+
+Parameters:
+  output (string, required): the bag folder to create; it must not exist.
+  topics (string[]): topics to record; default: every topic of the walking graph.
+  storage (string): 'mcap' (default) or 'sqlite3'.
+  queue_depth (int): history depth of each reliable subscription (default 1000): how many
+    messages may wait while the recorder catches up before any is dropped.
+"""
+from __future__ import annotations
+
+import importlib
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
+
+from gait_tools.bag import GRAPH_TOPICS, BagWriter
+
+
+def message_class(msgtype: str):
+    """The Python class of a ROS 2 message type name such as 'sensor_msgs/msg/JointState'."""
+    package, kind, name = msgtype.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
+
+
+class RecorderNode(Node):
+    """Subscribes to each topic and appends every message to a BagWriter."""
+
+    def __init__(self) -> None:
+        super().__init__('recorder_node')
+        output = self.declare_parameter(
+            'output', '', ParameterDescriptor(description='bag folder to create')).value
+        topics = self.declare_parameter(
+            'topics', list(GRAPH_TOPICS),
+            ParameterDescriptor(description='topics to record')).value
+        storage = self.declare_parameter(
+            'storage', 'mcap', ParameterDescriptor(description="'mcap' or 'sqlite3'")).value
+        depth = self.declare_parameter(
+            'queue_depth', 1000,
+            ParameterDescriptor(description='history depth per subscription [messages]',
+                                integer_range=[IntegerRange(from_value=1, to_value=100000,
+                                                            step=1)])).value
+        if not output:
+            raise ValueError('parameter output is empty: give the bag folder to create, '
+                             'e.g. --ros-args -p output:=runs/my_walk/bag')
+        unknown = [t for t in topics if t not in GRAPH_TOPICS]
+        if unknown:
+            raise ValueError(f'topics {unknown} are not topics of the walking graph; known: '
+                             f'{sorted(GRAPH_TOPICS)}')
+        selected = {t: GRAPH_TOPICS[t] for t in topics}
+        self.writer = BagWriter(output, selected, storage=storage)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+        self._subs = [
+            self.create_subscription(message_class(msgtype), topic, self._callback(topic), qos,
+                                     raw=True)
+            for topic, msgtype in selected.items()
+        ]
+        self.get_logger().info(f'recording {len(selected)} topics to {output} ({storage})')
+
+    def _callback(self, topic: str):
+        write = self.writer.write
+        clock = self.get_clock()
+
+        def on_message(data: bytes) -> None:
+            write(topic, clock.now().nanoseconds, data)
+        return on_message
+
+    def close(self) -> None:
+        """Finalise the bag and log what it holds."""
+        self.writer.close()
+        total = sum(self.writer.counts.values())
+        self.get_logger().info(f'bag closed: {total} messages in {self.writer.path}')
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = RecorderNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, FileExistsError) as exc:
+        print(f'recorder_node: error: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
