@@ -1,0 +1,18 @@
+from setuptools import find_packages, setup
+
+package_name = 'spec_parameters'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    description='ROS 2 parameters declared from a core spec table, validated by the core.',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+)

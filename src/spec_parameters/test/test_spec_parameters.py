@@ -1,0 +1,84 @@
+"""Parameters declared from a spec table: descriptors, start-up validation, live changes."""
+import dataclasses
+
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+
+from spec_parameters import ParameterError, declare, describe, on_set_callback
+
+
+@dataclasses.dataclass
+class Spec:
+    name: str
+    type: type
+    default: object
+    unit: str
+    description: str
+    min: float | None = None
+    max: float | None = None
+    runtime_changeable: bool = True
+
+
+SPECS = [Spec('gain', float, 2.0, 'N m/rad', 'a gain', 0.0, 10.0),
+         Spec('model', str, 'a', '', 'a model', runtime_changeable=False)]
+
+
+def validate(name, value):
+    if name == 'gain':
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not 0.0 <= value <= 10.0:
+            raise ValueError(f'gain={value!r} out of range [0.0, 10.0] (N m/rad)')
+        return float(value)
+    return value
+
+
+@pytest.fixture
+def context():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+def make_node(context, overrides=()):
+    return rclpy.create_node('spec_test', context=context,
+                             parameter_overrides=[Parameter(n, value=v) for n, v in overrides])
+
+
+def test_descriptor_carries_unit_range_and_read_only():
+    gain = describe(SPECS[0])
+    assert gain.description == 'a gain [N m/rad]'
+    assert (gain.floating_point_range[0].from_value, gain.floating_point_range[0].to_value) \
+        == (0.0, 10.0)
+    assert describe(SPECS[1]).read_only
+
+
+def test_declare_returns_validated_values_and_accepts_an_int_for_a_float(context):
+    node = make_node(context, [('gain', 3)])
+    assert declare(node, SPECS, validate) == {'gain': 3.0, 'model': 'a'}
+    node.destroy_node()
+
+
+def test_bad_start_up_value_names_parameter_value_and_range(context):
+    node = make_node(context, [('gain', 'x')])
+    with pytest.raises(ParameterError, match=r"gain='x' out of range \[0.0, 10.0\]"):
+        declare(node, SPECS, validate)
+    node.destroy_node()
+
+
+def test_live_change_is_validated_and_a_rejected_change_keeps_the_old_value(context):
+    node = make_node(context)
+    declare(node, SPECS, validate)
+    applied = []
+    node.add_on_set_parameters_callback(
+        on_set_callback(SPECS, validate, lambda n, v: applied.append((n, v))))
+    ok = node.set_parameters([Parameter('gain', value=4)])[0]
+    assert ok.successful and applied == [('gain', 4.0)]
+    bad = node.set_parameters([Parameter('gain', value=-1.0)])[0]
+    assert not bad.successful and 'gain' in bad.reason
+    assert node.get_parameter('gain').value == 4
+    assert applied == [('gain', 4.0)]
+    read_only = node.set_parameters([Parameter('model', value='b')])[0]
+    assert not read_only.successful and node.get_parameter('model').value == 'a'
+    node.destroy_node()
