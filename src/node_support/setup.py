@@ -1,6 +1,6 @@
 from setuptools import find_packages, setup
 
-package_name = 'spec_parameters'
+package_name = 'node_support'
 
 setup(
     name=package_name,
@@ -12,7 +12,7 @@ setup(
     ],
     install_requires=['setuptools'],
     zip_safe=True,
-    description='ROS 2 parameters declared from a core spec table, validated by the core.',
+    description='Shared by the nodes: parameters from core spec tables, stamp pairing.',
     license='Apache-2.0',
     tests_require=['pytest'],
 )

@@ -5,7 +5,7 @@ import pytest
 import rclpy
 from rclpy.parameter import Parameter
 
-from spec_parameters import ParameterError, declare, describe, on_set_callback
+from node_support.parameters import ParameterError, declare, describe, on_set_callback
 
 
 @dataclasses.dataclass

@@ -1,11 +1,10 @@
 <?xml version="1.0"?>
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
-  <name>spec_parameters</name>
+  <name>node_support</name>
   <version>0.1.0</version>
-  <description>Declares a node's ROS 2 parameters from a pure core's table of parameter specs
-    (description, unit, range, run-time changeable) and validates every change with the
-    core's own validator, so bad values are rejected with the name, value and range.</description>
+  <description>What the nodes of the CPG biped share: ROS 2 parameters declared from a pure core's spec table
+    and validated by the core, and pairing of input messages by stamp for sync mode.</description>
   <maintainer email="maintainers@cpg-biped.invalid">CPG biped maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -1,0 +1,6 @@
+"""What the nodes of the CPG biped share (rclpy-side helpers, no control math).
+
+- :mod:`node_support.parameters`: ROS 2 parameters declared from a pure core's spec table
+  and validated by the core's own validator.
+- :mod:`node_support.sync`: pairing the inputs of one control tick by their stamps.
+"""
