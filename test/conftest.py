@@ -44,3 +44,16 @@ def spawn(ros_env):
 
 
 PYTHON = sys.executable
+
+
+@pytest.fixture
+def ros_node(ros_env):
+    """An rclpy node in the test process (own context), for driving nodes under test."""
+    import rclpy
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('test_driver', context=context)
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+

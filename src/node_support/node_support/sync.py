@@ -48,6 +48,10 @@ class StampPairing:
         self._consumed_ns = self._stamps[self.primary]
         return dict(self._messages)
 
+    def skip(self) -> None:
+        """Mark the primary's current tick as answered without taking it (e.g. timed out)."""
+        self._consumed_ns = self._stamps[self.primary]
+
     def latest(self, name: str):
         """The newest message of input `name` (None before the first)."""
         return self._messages[name]

@@ -31,3 +31,10 @@ def test_a_stale_input_blocks_the_tick():
 def test_unknown_primary_is_rejected():
     with pytest.raises(ValueError, match='primary'):
         StampPairing(['a'], primary='b')
+
+
+def test_a_skipped_tick_is_not_answered_later():
+    pairing = StampPairing(['joints', 'targets'], primary='joints')
+    pairing.put('joints', 1000, 'j1')
+    pairing.skip()
+    assert not pairing.put('targets', 1000, 't1')

@@ -1,0 +1,67 @@
+"""Trunk pitch and pitch rate from an IMU (``sensor_msgs/Imu``) in REP 103 axes.
+
+Axes: x forward, y left, z up. Trunk pitch theta_tr (eq. 5.10) is the pitch angle of the
+yaw-pitch-roll (ZYX, intrinsic) decomposition of the trunk orientation, positive about +y:
+the front goes down, i.e. the trunk leans FORWARD.
+"""
+
+from __future__ import annotations
+
+import math
+
+# Below this squared norm a quaternion carries no orientation (it is "zero").
+_MIN_QUATERNION_NORM_SQUARED = 1e-12
+
+
+def _check_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Return the squared norm of (x, y, z, w), raising ValueError if unusable."""
+    norm_squared = x * x + y * y + z * z + w * w
+    if not math.isfinite(norm_squared):
+        raise ValueError(
+            f'quaternion (x={x}, y={y}, z={z}, w={w}) is not finite; expected finite '
+            'components with a non-zero norm')
+    if norm_squared < _MIN_QUATERNION_NORM_SQUARED:
+        raise ValueError(
+            f'quaternion (x={x}, y={y}, z={z}, w={w}) has zero norm; expected a non-zero '
+            'norm (it is normalised internally)')
+    return norm_squared
+
+
+def trunk_pitch_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Trunk pitch theta_tr (rad) of orientation quaternion (x, y, z, w), eq. 5.10.
+
+    ZYX (yaw-pitch-roll) decomposition: pitch = asin(2 (w y - z x)) for a unit
+    quaternion, in [-pi/2, pi/2]; positive = leaning forward (REP 103, about +y). A
+    non-unit quaternion is normalised (the formula is divided by the squared norm).
+    Raises ValueError for a zero or non-finite quaternion.
+    """
+    norm_squared = _check_quaternion(x, y, z, w)
+    sine = 2.0 * (w * y - z * x) / norm_squared
+    # Rounding can push |sine| a hair above 1 at pitch = +-90 deg.
+    if sine > 1.0:
+        sine = 1.0
+    elif sine < -1.0:
+        sine = -1.0
+    return math.asin(sine)
+
+
+def trunk_pitch_rate_from_gyro(x: float, y: float, z: float, w: float,
+                               gyro_x: float, gyro_y: float, gyro_z: float) -> float:
+    """Trunk pitch rate d(theta_tr)/dt (rad/s) from the IMU gyro, eq. 5.10.
+
+    ``gyro_*`` is the angular velocity in the trunk (IMU) frame, as
+    ``sensor_msgs/Imu.angular_velocity`` is defined; (x, y, z, w) is the trunk
+    orientation. For the ZYX decomposition the body rates are
+    omega_y = pitch_rate cos(roll) + yaw_rate cos(pitch) sin(roll) and
+    omega_z = -pitch_rate sin(roll) + yaw_rate cos(pitch) cos(roll), hence exactly
+    pitch_rate = omega_y cos(roll) - omega_z sin(roll). To first order in the roll angle
+    this is simply the gyro's y component (the roll of a walking trunk is a few degrees).
+    Raises ValueError for a zero or non-finite quaternion or a non-finite gyro reading.
+    """
+    _check_quaternion(x, y, z, w)
+    if not (math.isfinite(gyro_x) and math.isfinite(gyro_y) and math.isfinite(gyro_z)):
+        raise ValueError(
+            f'gyro (x={gyro_x}, y={gyro_y}, z={gyro_z}) rad/s is not finite')
+    # atan2 is scale invariant, so the quaternion needs no normalisation here.
+    roll = math.atan2(2.0 * (w * x + y * z), w * w - x * x - y * y + z * z)
+    return gyro_y * math.cos(roll) - gyro_z * math.sin(roll)

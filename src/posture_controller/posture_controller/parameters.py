@@ -1,0 +1,181 @@
+"""Parameters of the local controllers (Table 5.3 plus joint limits, saturation, stance).
+
+``PARAMETER_SPECS`` is the single table the ROS node turns into parameter descriptors
+(unit and range) and the evaluation harness / parameter search reads for bounds.
+Gains default to Table 5.3 of the thesis; the rest are this implementation's choices,
+documented per entry.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import Any
+
+_DEG = math.pi / 180.0
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: name, type, default, unit, inclusive range and description."""
+
+    name: str
+    type: type
+    default: float
+    unit: str
+    min: float
+    max: float
+    description: str
+    runtime_changeable: bool = True
+
+
+PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
+    # Torque generator at hip and knee (eq. 5.4-5.5, Table 5.3).
+    ParameterSpec('hip_kp', float, 300.0, 'N m/rad', 0.0, 10000.0,
+                  'k_ph, hip pitch stiffness towards the CPG target (eq. 5.4)'),
+    ParameterSpec('hip_kd', float, 10.0, 'N m s/rad', 0.0, 1000.0,
+                  'k_dh, hip pitch damping (eq. 5.4)'),
+    ParameterSpec('knee_kp', float, 20.0, 'N m/rad', 0.0, 10000.0,
+                  'k_pk, knee stiffness towards the CPG target (eq. 5.5)'),
+    ParameterSpec('knee_kd', float, 0.5, 'N m s/rad', 0.0, 1000.0,
+                  'k_dk, knee damping (eq. 5.5)'),
+    # Posture stabilizer at the ankle (eq. 5.10-5.11, Table 5.3).
+    ParameterSpec('ankle_kp', float, 50.0, 'N m/rad', 0.0, 10000.0,
+                  'k_p1, ankle pitch stiffness towards the level-foot angle (eq. 5.10)'),
+    ParameterSpec('ankle_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
+                  'k_d1, ankle pitch damping (eq. 5.10)'),
+    ParameterSpec('ankle_trunk_kp', float, 25.0, 'N m/rad', 0.0, 10000.0,
+                  'k_p2, stance-ankle torque per rad of trunk pitch (eq. 5.10)'),
+    ParameterSpec('ankle_trunk_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
+                  'k_d2, stance-ankle torque per rad/s of trunk pitch rate (eq. 5.10; '
+                  'Table 5.3 prints it as a second k_d1 = 1)'),
+    # Lateral PD (eq. 5.13-5.14, Table 5.3).
+    ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
+                  'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
+    ParameterSpec('hip_roll_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
+                  'k_dhr, hip roll damping (eq. 5.14)'),
+    ParameterSpec('ankle_roll_kp', float, 200.0, 'N m/rad', 0.0, 10000.0,
+                  'k_par, ankle roll stiffness towards 0 (eq. 5.13)'),
+    ParameterSpec('ankle_roll_kd', float, 2.0, 'N m s/rad', 0.0, 1000.0,
+                  'k_dar, ankle roll damping (eq. 5.13)'),
+    # Joint limits (section 5.5.5).
+    ParameterSpec('hip_limit', float, 30.0 * _DEG, 'rad', 0.01, 0.5 * math.pi,
+                  'hip pitch targets are clamped to [-hip_limit, hip_limit] '
+                  '(section 5.5.5: 30 deg)'),
+    ParameterSpec('knee_limit', float, 50.0 * _DEG, 'rad', 0.01, 2.6,
+                  'knee targets are clamped to [0, knee_limit] (section 5.5.5: 50 deg)'),
+    ParameterSpec('limit_stiffness', float, 50.0, 'N m/rad', 0.0, 10000.0,
+                  'one-sided spring pushing a hip or knee back once its measured angle is '
+                  'past the limit; 0 disables it (e.g. when the simulator enforces ranges)'),
+    # Torque saturation, per joint type, same for both legs.
+    ParameterSpec('hip_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
+                  'saturation of the hip pitch torque'),
+    ParameterSpec('knee_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
+                  'saturation of the knee torque'),
+    ParameterSpec('ankle_torque_limit', float, 5.0, 'N m', 0.0, 1000.0,
+                  'saturation of the ankle pitch torque'),
+    ParameterSpec('hip_roll_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
+                  'saturation of the hip roll torque'),
+    ParameterSpec('ankle_roll_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
+                  'saturation of the ankle roll torque'),
+    # Stance detection (hysteresis on the foot normal force; total weight is about 27 N).
+    ParameterSpec('stance_threshold_on', float, 5.0, 'N', 0.0, 1000.0,
+                  'a foot enters stance when its normal force rises above this'),
+    ParameterSpec('stance_threshold_off', float, 2.0, 'N', 0.0, 1000.0,
+                  'a foot leaves stance when its normal force falls below this '
+                  '(must be <= stance_threshold_on)'),
+    # Fallback when inputs are stale, missing or non-finite.
+    ParameterSpec('safe_damping', float, 0.2, 'N m s/rad', 0.0, 10.0,
+                  'joint damping of the safe output (tau = -safe_damping * velocity, '
+                  'saturated)'),
+)
+"""Every parameter of the posture controller, in declaration order."""
+
+SPECS_BY_NAME: Mapping[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER_SPECS}
+"""``PARAMETER_SPECS`` indexed by name."""
+
+
+def validate_parameter(name: str, value: Any) -> float:
+    """Return ``value`` as a float if it is valid for parameter ``name``.
+
+    Raises ValueError for an unknown name, a non-numeric value, or a value outside the
+    spec's inclusive range: ``"name=value out of range [min, max] (unit)"``.
+    """
+    spec = SPECS_BY_NAME.get(name)
+    if spec is None:
+        raise ValueError(
+            f'unknown posture_controller parameter {name!r}; known: '
+            f'{", ".join(SPECS_BY_NAME)}')
+    # bool is an int subclass; a True gain is a mistake, not 1.0.
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f'{name}={value!r} is not a number ({spec.unit})')
+    number = float(value)
+    # Written so that NaN fails the check.
+    if not (spec.min <= number <= spec.max):
+        raise ValueError(
+            f'{name}={number!r} out of range [{spec.min!r}, {spec.max!r}] ({spec.unit})')
+    return number
+
+
+@dataclasses.dataclass(frozen=True)
+class PostureControllerParams:
+    """A complete, validated, immutable set of posture controller parameters.
+
+    Field names, defaults, units and ranges are those of ``PARAMETER_SPECS``. Construction
+    validates every field and the cross-constraint
+    ``stance_threshold_off <= stance_threshold_on``; use :meth:`from_dict` to build one
+    from a partial mapping and :meth:`replace` to change fields.
+    """
+
+    hip_kp: float = SPECS_BY_NAME['hip_kp'].default
+    hip_kd: float = SPECS_BY_NAME['hip_kd'].default
+    knee_kp: float = SPECS_BY_NAME['knee_kp'].default
+    knee_kd: float = SPECS_BY_NAME['knee_kd'].default
+    ankle_kp: float = SPECS_BY_NAME['ankle_kp'].default
+    ankle_kd: float = SPECS_BY_NAME['ankle_kd'].default
+    ankle_trunk_kp: float = SPECS_BY_NAME['ankle_trunk_kp'].default
+    ankle_trunk_kd: float = SPECS_BY_NAME['ankle_trunk_kd'].default
+    hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
+    hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default
+    ankle_roll_kp: float = SPECS_BY_NAME['ankle_roll_kp'].default
+    ankle_roll_kd: float = SPECS_BY_NAME['ankle_roll_kd'].default
+    hip_limit: float = SPECS_BY_NAME['hip_limit'].default
+    knee_limit: float = SPECS_BY_NAME['knee_limit'].default
+    limit_stiffness: float = SPECS_BY_NAME['limit_stiffness'].default
+    hip_torque_limit: float = SPECS_BY_NAME['hip_torque_limit'].default
+    knee_torque_limit: float = SPECS_BY_NAME['knee_torque_limit'].default
+    ankle_torque_limit: float = SPECS_BY_NAME['ankle_torque_limit'].default
+    hip_roll_torque_limit: float = SPECS_BY_NAME['hip_roll_torque_limit'].default
+    ankle_roll_torque_limit: float = SPECS_BY_NAME['ankle_roll_torque_limit'].default
+    stance_threshold_on: float = SPECS_BY_NAME['stance_threshold_on'].default
+    stance_threshold_off: float = SPECS_BY_NAME['stance_threshold_off'].default
+    safe_damping: float = SPECS_BY_NAME['safe_damping'].default
+
+    def __post_init__(self) -> None:
+        """Validate and normalise every field to float; ValueError on the first bad one."""
+        for spec in PARAMETER_SPECS:
+            object.__setattr__(self, spec.name,
+                               validate_parameter(spec.name, getattr(self, spec.name)))
+        if self.stance_threshold_off > self.stance_threshold_on:
+            raise ValueError(
+                f'stance_threshold_off={self.stance_threshold_off!r} out of range '
+                f'[0.0, stance_threshold_on={self.stance_threshold_on!r}] (N)')
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> PostureControllerParams:
+        """Defaults overridden by ``values``; ValueError naming any unknown keys."""
+        unknown = sorted(set(values) - set(SPECS_BY_NAME))
+        if unknown:
+            raise ValueError(
+                f'unknown posture_controller parameter(s): {", ".join(map(str, unknown))}; '
+                f'known: {", ".join(SPECS_BY_NAME)}')
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, float]:
+        """All parameters as a plain ``{name: value}`` dict in spec order."""
+        return {spec.name: getattr(self, spec.name) for spec in PARAMETER_SPECS}
+
+    def replace(self, **changes: Any) -> PostureControllerParams:
+        """A copy with ``changes`` applied (validated; ValueError on unknown names)."""
+        return self.from_dict({**self.to_dict(), **changes})

@@ -1,0 +1,251 @@
+"""posture_controller_node: the only writer of effort commands.
+
+A thin node around :class:`posture_controller.PostureController`: it looks joints up by
+name in every message, converts messages to arrays, calls the core and publishes one
+`std_msgs/Float64MultiArray` per received joint state, in the order of its `joints`
+parameter (so it can drive a ros2_control JointGroupEffortController unchanged).
+
+Modes (parameter `mode`):
+- sync: the inputs of tick t (joint state, CPG targets, IMU, both foot wrenches) are paired
+  by stamp; the command is computed when all five carry the same stamp. If they do not all
+  arrive within `sync_wait_timeout` wall-clock seconds (e.g. the CPG node died), the safe
+  output answers the joint state, so the simulator keeps stepping.
+- realtime: each joint state is answered with the newest other inputs; any of them older
+  than `input_timeout` (sim time, from the stamps) gives the safe output.
+
+The safe output is joint damping only (see PostureController.safe_output); every
+fault is logged with a throttled warning and no NaN ever reaches the command.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import WrenchStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Float64MultiArray
+
+from node_support import parameters as spec_params
+from node_support.sync import StampPairing, stamp_ns
+from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
+                                PostureController, PostureControllerParams,
+                                trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
+                                validate_parameter)
+
+INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
+THROTTLE_S = 2.0
+
+
+class PostureControllerNode(Node):
+    """Subscribes to the robot state and the CPG targets, publishes joint efforts."""
+
+    def __init__(self) -> None:
+        super().__init__('posture_controller_node')
+        values = spec_params.declare(self, PARAMETER_SPECS, validate_parameter)
+        self.controller = PostureController(PostureControllerParams.from_dict(values))
+        self.add_on_set_parameters_callback(spec_params.on_set_callback(
+            PARAMETER_SPECS, self._validate_live, self.controller.set_parameter))
+
+        self.joints = list(self.declare_parameter(
+            'joints', list(JOINT_NAMES), ParameterDescriptor(
+                description='output order of /effort_controller/commands (joint names)',
+                read_only=True)).value)
+        unknown = [j for j in self.joints if j not in JOINT_NAMES]
+        if unknown or len(set(self.joints)) != len(self.joints) or not self.joints:
+            raise spec_params.ParameterError(
+                f'joints={self.joints}: each must be one of {list(JOINT_NAMES)}, no repeats')
+        self.mode = self.declare_parameter('mode', 'sync', ParameterDescriptor(
+            description="'sync' (pair inputs by stamp) or 'realtime' (newest inputs)",
+            read_only=True)).value
+        if self.mode not in ('sync', 'realtime'):
+            raise spec_params.ParameterError(f"mode={self.mode!r}: must be 'sync' or 'realtime'")
+        self.input_timeout_ns = int(1e9 * self._positive_param(
+            'input_timeout', 0.05, 'realtime mode: inputs older than this give the safe '
+            'output [s, sim time]'))
+        self.sync_wait_timeout = self._positive_param(
+            'sync_wait_timeout', 1.0, 'sync mode: wait this long for the rest of a tick '
+            'before answering with the safe output [s, wall clock]')
+
+        self._out_index = np.array([JOINT_NAMES.index(j) for j in self.joints])
+        self._state_index = JointIndexCache(JOINT_NAMES)
+        self._target_index = JointIndexCache(CPG_JOINT_NAMES)
+        self._positions = np.zeros(len(JOINT_NAMES))
+        self._velocities = np.zeros(len(JOINT_NAMES))
+        self._targets = np.zeros(len(CPG_JOINT_NAMES))
+        self._command = Float64MultiArray()
+        self._pairing = StampPairing(INPUTS, primary='joint_states')
+        self._waiting_since = None
+        self._warned = {}
+
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.publisher = self.create_publisher(Float64MultiArray,
+                                               '/effort_controller/commands', qos)
+        self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
+        self.create_subscription(JointState, '/cpg/joint_targets',
+                                 self._on_input('targets'), qos)
+        self.create_subscription(Imu, '/imu', self._on_input('imu'), qos)
+        self.create_subscription(WrenchStamped, '/left_foot/wrench',
+                                 self._on_input('left_wrench'), qos)
+        self.create_subscription(WrenchStamped, '/right_foot/wrench',
+                                 self._on_input('right_wrench'), qos)
+        if self.mode == 'sync':
+            self.create_timer(0.1, self._check_sync_wait)
+        self.get_logger().info(
+            f'mode={self.mode} joints={self.joints} ' + ' '.join(
+                f'{k}={v:g}' for k, v in self.controller.params.to_dict().items()))
+
+    # -------------------------------------------------------------- parameters
+
+    def _positive_param(self, name, default, description) -> float:
+        value = self.declare_parameter(name, default, ParameterDescriptor(
+            description=description, read_only=True, dynamic_typing=True)).value
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not 0.0 < value <= 60.0:
+            raise spec_params.ParameterError(f'{name}={value!r} out of range (0, 60] s')
+        return float(value)
+
+    def _validate_live(self, name, value):
+        """Validate one value and the whole parameter set it would make."""
+        value = validate_parameter(name, value)
+        self.controller.params.replace(**{name: value})  # cross-checks, e.g. thresholds
+        return value
+
+    # -------------------------------------------------------------- inputs
+
+    def _warn(self, key: str, text: str) -> None:
+        """A warning at most every THROTTLE_S wall-clock seconds per kind."""
+        now = time.monotonic()
+        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
+            self._warned[key] = now
+            self.get_logger().warning(text)
+
+    def _on_input(self, name: str):
+        pairing = self._pairing
+
+        def callback(msg) -> None:
+            if pairing.put(name, stamp_ns(msg.header.stamp), msg) and self.mode == 'sync':
+                self._answer(pairing.take())
+        return callback
+
+    def _on_joint_state(self, msg: JointState) -> None:
+        ready = self._pairing.put('joint_states', stamp_ns(msg.header.stamp), msg)
+        if self.mode == 'sync':
+            if ready:
+                self._answer(self._pairing.take())
+            else:
+                self._waiting_since = time.monotonic()
+            return
+        # realtime: answer now with the newest of everything else
+        tick = stamp_ns(msg.header.stamp)
+        inputs = {name: self._pairing.latest(name) for name in INPUTS}
+        stale = [name for name in INPUTS[1:]
+                 if inputs[name] is None
+                 or tick - self._pairing.stamp(name) > self.input_timeout_ns]
+        if stale:
+            self._warn('stale', f'inputs missing or older than {self.input_timeout_ns * 1e-9:g}'
+                       f' s: {stale}; safe output (damping only)')
+            self._publish_safe(msg)
+            return
+        self._answer(inputs)
+
+    def _check_sync_wait(self) -> None:
+        """Sync mode: answer a joint state whose tick never completed with the safe output."""
+        if self._waiting_since is None or self._pairing.ready():
+            return
+        if time.monotonic() - self._waiting_since < self.sync_wait_timeout:
+            return
+        self._warn('sync', f'no complete tick for {self.sync_wait_timeout:g} s; missing '
+                   f'{self._pairing.missing()}; answering with the safe output')
+        self._waiting_since = None
+        self._pairing.skip()
+        self._publish_safe(self._pairing.latest('joint_states'))
+
+    # -------------------------------------------------------------- output
+
+    def _read_joint_state(self, msg: JointState) -> bool:
+        """Fill positions and velocities from `msg` by name; False (and warn) if unusable."""
+        try:
+            index = self._state_index.lookup(msg.name)
+        except ValueError as exc:
+            self._warn('names', f'/joint_states: {exc}; safe output')
+            return False
+        if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name):
+            self._warn('lengths', f'/joint_states: {len(msg.name)} names but '
+                       f'{len(msg.position)} positions and {len(msg.velocity)} velocities; '
+                       'expected equal lengths; safe output')
+            return False
+        self._positions[:] = np.take(msg.position, index)
+        self._velocities[:] = np.take(msg.velocity, index)
+        return True
+
+    def _answer(self, inputs: dict) -> None:
+        self._waiting_since = None
+        joint_state = inputs['joint_states']
+        if not self._read_joint_state(joint_state):
+            self._publish_torques(self.controller.safe_output(None))
+            return
+        targets = inputs['targets']
+        try:
+            index = self._target_index.lookup(targets.name)
+            if len(targets.position) != len(targets.name):
+                raise ValueError(f'{len(targets.name)} names but {len(targets.position)} '
+                                 'positions')
+            self._targets[:] = np.take(targets.position, index)
+        except ValueError as exc:
+            self._warn('targets', f'/cpg/joint_targets: {exc}; safe output')
+            self._publish_torques(self.controller.safe_output(self._velocities))
+            return
+        imu = inputs['imu']
+        q, w = imu.orientation, imu.angular_velocity
+        try:
+            pitch = trunk_pitch_from_quaternion(q.x, q.y, q.z, q.w)
+            pitch_rate = trunk_pitch_rate_from_gyro(q.x, q.y, q.z, q.w, w.x, w.y, w.z)
+        except ValueError as exc:
+            self._warn('imu', f'/imu: {exc}; safe output')
+            self._publish_torques(self.controller.safe_output(self._velocities))
+            return
+        torques = self.controller.compute(
+            self._positions, self._velocities, self._targets, pitch, pitch_rate,
+            inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z)
+        if self.controller.last_fault:
+            self._warn('fault', f'{self.controller.last_fault}')
+        self._publish_torques(torques)
+
+    def _publish_safe(self, joint_state: JointState | None) -> None:
+        if joint_state is not None and self._read_joint_state(joint_state):
+            self._publish_torques(self.controller.safe_output(self._velocities))
+        else:
+            self._publish_torques(self.controller.safe_output(None))
+
+    def _publish_torques(self, torques: np.ndarray) -> None:
+        self._command.data = torques[self._out_index].tolist()
+        self.publisher.publish(self._command)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = PostureControllerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except spec_params.ParameterError as exc:
+        print(f'posture_controller_node: error: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
