@@ -1,8 +1,9 @@
 """ROS 2 parameters declared from a pure core's spec table and validated by the core.
 
 A spec is any object with the attributes `name`, `type` (float, int, bool, str or list),
-`default`, `unit`, `description`, and optionally `min`, `max` (inclusive range),
-`choices` (allowed strings) and `runtime_changeable` (default True). The node passes the
+`default`, `unit`, `description`, and optionally `min`, `max` (inclusive range; also read
+as `min_value`, `max_value`), `choices` (allowed strings) and `runtime_changeable` (also
+read as `runtime`; default True). The node passes the
 core's own `validate(name, value)` function, which returns the value to use or raises
 ValueError with a message naming the parameter, the value and the allowed range; the same
 function guards the values given at start-up (params file, `-p`) and every later
@@ -24,6 +25,13 @@ class ParameterError(ValueError):
     """A parameter given at start-up is invalid; the message says which and why."""
 
 
+def _attr(spec, *names, default=None):
+    for name in names:
+        if hasattr(spec, name):
+            return getattr(spec, name)
+    return default
+
+
 def describe(spec) -> ParameterDescriptor:
     """The ROS 2 descriptor of one spec: description with unit, range, read-only flag."""
     unit = getattr(spec, 'unit', '') or ''
@@ -33,10 +41,10 @@ def describe(spec) -> ParameterDescriptor:
         text += f" (one of: {', '.join(map(str, choices))})"
     descriptor = ParameterDescriptor(
         description=text,
-        read_only=not getattr(spec, 'runtime_changeable', True),
+        read_only=not _attr(spec, 'runtime_changeable', 'runtime', default=True),
         # Accept 300 where 300.0 is meant: the validator converts and checks the range.
         dynamic_typing=True)
-    low, high = getattr(spec, 'min', None), getattr(spec, 'max', None)
+    low, high = _attr(spec, 'min', 'min_value'), _attr(spec, 'max', 'max_value')
     if spec.type is float and low is not None and high is not None:
         descriptor.floating_point_range = [
             FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]

@@ -1,0 +1,464 @@
+"""biped_sim_node: the MuJoCo biped of thesis Table 5.1 as a ROS 2 simulator node.
+
+A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
+of tick t, all stamped t (sim time): /imu, /left_foot/wrench, /right_foot/wrench,
+/ground_truth/odom, /gait/status, /clock and, last, /joint_states. It applies the torques
+of /effort_controller/commands (Float64MultiArray in the order of the `joints` parameter).
+
+Modes (parameter `mode`):
+- sync (default): publish tick t, wait for the command that answers it, step, publish
+  t + control_period. Nothing else paces it, so it runs as fast as the graph allows and two
+  runs give the same messages. Stepping starts once every topic in `wait_for_topics` has a
+  publisher and a subscriber. If no command comes within `command_timeout` (wall clock), it
+  warns (throttled) and publishes tick t again, so a restarted controller picks the run up.
+- realtime: steps at wall-clock pace and holds the last command; a command older than
+  `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would.
+
+Services: ~/reset (std_srvs/Trigger): the robot back to the home pose; sim time keeps
+counting up (stamps never go backwards), the gait status counters restart.
+~/pause (std_srvs/SetBool): stop / resume stepping.
+Push: ~/push (geometry_msgs/Wrench, world frame, at the trunk's centre of mass) is applied
+for `push_duration` seconds from the next step (impulse = force * push_duration).
+A physics blow-up (non-finite state) is logged as an error and the robot is reset; no
+non-finite value is ever published.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Wrench, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool, Trigger
+
+from biped_sim.gait_monitor import GaitMonitor
+from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
+                                 DEFAULT_TORQUE_LIMITS, BipedSim, SimulationDiverged)
+from biped_sim.model import JOINT_NAMES
+from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
+from cpg_msgs.msg import GaitStatus
+from node_support import parameters as spec_params
+
+THROTTLE_S = 2.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Spec:
+    """A node parameter (see node_support.parameters for the fields)."""
+
+    name: str
+    type: type
+    default: object
+    unit: str
+    description: str
+    min: float | None = None
+    max: float | None = None
+    choices: tuple | None = None
+    runtime_changeable: bool = False
+
+
+PARAMETER_SPECS = (
+    Spec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
+         'arrives; realtime: step at wall-clock pace', choices=('sync', 'realtime')),
+    Spec('control_period', float, 0.001, 's', 'time between published states; each command '
+         'is held this long (an integer multiple of physics_timestep)', 0.0001, 0.1),
+    Spec('physics_timestep', float, 0.0005, 's', 'MuJoCo step (thesis T_s = 0.5 ms)',
+         0.00001, 0.002),
+    Spec('terrain', str, 'level', '', 'ground shape', choices=TERRAIN_KINDS),
+    Spec('slope_deg', float, 0.0, 'deg', "incline of 'slope' (positive uphill) and of "
+         "'slope_down_up' (magnitude)", -30.0, 30.0),
+    Spec('transition_m', float, 1.0, 'm', "length of the downhill part of 'slope_down_up'",
+         0.05, 100.0),
+    Spec('roughness_m', float, 0.0, 'm', "height amplitude of 'uneven'", 0.0, 0.05),
+    Spec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, 2**31 - 1),
+    Spec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
+         'from; empty for the home keyframe'),
+    Spec('torque_limits', list, list(DEFAULT_TORQUE_LIMITS), 'N m', 'motor torque limit '
+         'per joint, in joint_names order'),
+    Spec('joints', list, list(JOINT_NAMES), '', 'order of the values in '
+         '/effort_controller/commands'),
+    Spec('command_timeout', float, 0.1, 's', 'sync: wall time before warning and '
+         're-publishing the state; realtime: age after which zero torque is applied',
+         0.001, 60.0),
+    Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
+         'sync: start stepping once each of these has a publisher and a subscriber'),
+    Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
+         'lower than this above the ground', 0.0, 0.3),
+    Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
+         'more than this from vertical', 1.0, 180.0),
+    Spec('push_duration', float, 0.1, 's', 'how long a ~/push wrench is applied', 0.0005,
+         10.0),
+    Spec('duration', float, 0.0, 's', 'sim time after which the node exits; 0 runs until '
+         'stopped', 0.0, 1e6),
+    Spec('viewer', bool, False, '', 'open the MuJoCo viewer (needs a display)'),
+)
+_SPECS = {s.name: s for s in PARAMETER_SPECS}
+
+
+def validate(name: str, value):
+    """Check one node parameter; returns the value to use or raises ValueError."""
+    spec = _SPECS[name]
+    if spec.type is bool:
+        if not isinstance(value, bool):
+            raise ValueError(f'{name}={value!r} must be true or false')
+        return value
+    if spec.type is str:
+        if spec.choices and value not in spec.choices:
+            raise ValueError(f'{name}={value!r} must be one of {list(spec.choices)}')
+        return value
+    if spec.type is list:
+        return list(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f'{name}={value!r} is not a number ({spec.unit})')
+    if spec.type is int and not float(value).is_integer():
+        raise ValueError(f'{name}={value!r} must be an integer')
+    if not spec.min <= value <= spec.max:
+        raise ValueError(f'{name}={value!r} out of range [{spec.min}, {spec.max}] '
+                         f'({spec.unit})')
+    return spec.type(value)
+
+
+def _stamp(msg_stamp, t_ns: int) -> None:
+    msg_stamp.sec, msg_stamp.nanosec = divmod(t_ns, 1_000_000_000)
+
+
+class BipedSimNode(Node):
+    """Steps the simulator and publishes its state; applies effort commands."""
+
+    def __init__(self) -> None:
+        super().__init__('biped_sim_node')
+        p = spec_params.declare(self, PARAMETER_SPECS, validate)
+        self.p = p
+        try:
+            terrain = TerrainSpec(kind=p['terrain'], slope_deg=p['slope_deg'],
+                                  transition_m=p['transition_m'],
+                                  roughness_m=p['roughness_m'], seed=p['seed'])
+            self.sim = BipedSim(
+                terrain=terrain, control_period=p['control_period'],
+                physics_timestep=p['physics_timestep'],
+                torque_limits=[float(v) for v in p['torque_limits']],
+                initial_pose=[float(v) for v in p['initial_pose']] or None,
+                fall_height=p['fall_height'], fall_tilt_deg=p['fall_tilt_deg'])
+        except ValueError as exc:
+            raise spec_params.ParameterError(f'biped_sim_node: invalid parameter: {exc}')
+        joints = list(p['joints'])
+        if sorted(joints) != sorted(JOINT_NAMES):
+            raise spec_params.ParameterError(
+                f'joints={joints}: must name each of {list(JOINT_NAMES)} exactly once')
+        self._command_index = np.array([joints.index(j) for j in JOINT_NAMES])
+        self._n_commands = len(joints)
+        self.mode = p['mode']
+        self.control_ns = int(round(p['control_period'] * 1e9))
+        self.duration_ns = int(round(p['duration'] * 1e9))
+        self.command_timeout = p['command_timeout']
+
+        self.monitor = GaitMonitor()
+        self._time_offset_ns = 0   # sim time keeps counting up across resets
+        self._torques = np.zeros(len(JOINT_NAMES))
+        self._have_command = False
+        self._last_command_wall = -math.inf
+        self._last_publish_wall = time.monotonic()
+        self._paused = False
+        self._started = self.mode == 'realtime'
+        self._push_pending = None
+        self._fall_logged = False
+        self._warned = {}
+        self.done = False
+
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
+        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
+        self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
+        self.pub_right = self.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
+        self.pub_odom = self.create_publisher(Odometry, '/ground_truth/odom', qos)
+        self.pub_status = self.create_publisher(GaitStatus, '/gait/status', qos)
+        self.pub_clock = self.create_publisher(Clock, '/clock', qos)
+        self.create_subscription(Float64MultiArray, '/effort_controller/commands',
+                                 self._on_command, qos)
+        self.create_subscription(Wrench, '~/push', self._on_push, qos)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(SetBool, '~/pause', self._on_pause)
+        self._make_messages()
+        self.monitor.reset(self.sim.trunk_position[0], 0)
+
+        if self.mode == 'sync':
+            self.create_timer(0.02, self._sync_watchdog)
+        else:
+            self._wall_start = time.monotonic()
+            self._steps_done = 0
+            self._rtf_wall, self._rtf_sim = self._wall_start, 0
+            self.create_timer(p['control_period'], self._realtime_tick)
+        self.get_logger().info(
+            f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
+            f"physics_timestep={p['physics_timestep']} s duration={p['duration']} s "
+            f"torque_limits={self.sim.torque_limits.tolist()} N m")
+        if p['viewer']:
+            self._open_viewer()
+        if self.mode == 'realtime':
+            self._publish_state()
+
+    # ------------------------------------------------------------------ messages
+    def _make_messages(self) -> None:
+        self.msg_joints = JointState(name=list(JOINT_NAMES))
+        self.msg_imu = Imu()
+        self.msg_imu.header.frame_id = 'imu'
+        self.msg_left = WrenchStamped()
+        self.msg_left.header.frame_id = 'l_foot'
+        self.msg_right = WrenchStamped()
+        self.msg_right.header.frame_id = 'r_foot'
+        self.msg_odom = Odometry()
+        self.msg_odom.header.frame_id = 'world'
+        self.msg_odom.child_frame_id = 'trunk'
+        self.msg_status = GaitStatus()
+        self.msg_status.header.frame_id = 'world'
+        self.msg_clock = Clock()
+
+    @property
+    def now_ns(self) -> int:
+        """Sim time of the current state [ns], monotonic across resets."""
+        return self._time_offset_ns + self.sim.time_ns
+
+    def _publish_state(self) -> None:
+        sim, t = self.sim, self.now_ns
+        self._last_publish_wall = time.monotonic()
+        _stamp(self.msg_clock.clock, t)
+        self.pub_clock.publish(self.msg_clock)
+
+        imu = self.msg_imu
+        _stamp(imu.header.stamp, t)
+        o, w, a = sim.imu_orientation, sim.imu_angular_velocity, sim.imu_linear_acceleration
+        imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = o.tolist()
+        imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z = w.tolist()
+        (imu.linear_acceleration.x, imu.linear_acceleration.y,
+         imu.linear_acceleration.z) = a.tolist()
+        self.pub_imu.publish(imu)
+
+        for msg, pub, wrench in ((self.msg_left, self.pub_left, sim.left_foot_wrench),
+                                 (self.msg_right, self.pub_right, sim.right_foot_wrench)):
+            _stamp(msg.header.stamp, t)
+            f, m = msg.wrench.force, msg.wrench.torque
+            f.x, f.y, f.z, m.x, m.y, m.z = wrench.tolist()
+            pub.publish(msg)
+
+        odom = self.msg_odom
+        _stamp(odom.header.stamp, t)
+        pose = odom.pose.pose
+        pose.position.x, pose.position.y, pose.position.z = sim.trunk_position.tolist()
+        (pose.orientation.x, pose.orientation.y, pose.orientation.z,
+         pose.orientation.w) = sim.trunk_orientation.tolist()
+        # nav_msgs/Odometry: the twist is in the child frame (the trunk).
+        lin, ang = _to_body(sim.trunk_orientation, sim.trunk_linear_velocity), \
+            _to_body(sim.trunk_orientation, sim.trunk_angular_velocity)
+        twist = odom.twist.twist
+        twist.linear.x, twist.linear.y, twist.linear.z = lin
+        twist.angular.x, twist.angular.y, twist.angular.z = ang
+        self.pub_odom.publish(odom)
+
+        monitor = self.monitor
+        status = self.msg_status
+        _stamp(status.header.stamp, t)
+        status.stance = monitor.stance
+        status.touchdowns = len(monitor.touchdowns)
+        status.distance = monitor.distance
+        status.speed = monitor.speed
+        x, y, z = sim.trunk_position.tolist()
+        status.trunk_height = z - sim.terrain.height(x, y)
+        status.fallen = monitor.fallen
+        status.fall_reason = monitor.fall_reason
+        self.pub_status.publish(status)
+
+        js = self.msg_joints
+        _stamp(js.header.stamp, t)
+        js.position = sim.joint_positions.tolist()
+        js.velocity = sim.joint_velocities.tolist()
+        js.effort = sim.joint_efforts.tolist()
+        self.pub_joints.publish(js)
+
+    # ------------------------------------------------------------------ stepping
+    def _update_monitor(self) -> None:
+        sim, t = self.sim, self.now_ns
+        fallen, reason = sim.fall_status()
+        self.monitor.update(t, sim.left_foot_wrench[2], sim.right_foot_wrench[2],
+                            sim.trunk_position[0], fallen, reason)
+        if self.monitor.fallen and not self._fall_logged:
+            self._fall_logged = True
+            self.get_logger().warning(f'the robot fell at t = {t * 1e-9:.3f} s: '
+                                      f'{self.monitor.fall_reason}')
+
+    def _step(self) -> None:
+        if self._push_pending is not None:
+            force, torque = self._push_pending
+            self._push_pending = None
+            self.sim.set_trunk_wrench(force, torque, self.sim.time_ns +
+                                      int(round(self.p['push_duration'] * 1e9)))
+        try:
+            self.sim.step(self._torques)
+        except SimulationDiverged as exc:
+            self.get_logger().error(f'simulation diverged ({exc}); resetting the robot')
+            self._reset_robot()
+            return
+        self._update_monitor()
+        if self.duration_ns and self.now_ns >= self.duration_ns:
+            self._publish_state()
+            self.get_logger().info(
+                f'duration reached: t = {self.now_ns * 1e-9:.3f} s, distance '
+                f'{self.monitor.distance:.3f} m, {len(self.monitor.touchdowns)} touchdowns, '
+                f'fallen={self.monitor.fallen}')
+            self.done = True
+            return
+        self._publish_state()
+
+    def _on_command(self, msg: Float64MultiArray) -> None:
+        data = msg.data
+        if len(data) != self._n_commands:
+            self._warn('length', f'/effort_controller/commands has {len(data)} values, '
+                       f'expected {self._n_commands} in the order {list(self.p["joints"])}; '
+                       'not applied', error=True)
+            return
+        values = np.asarray(data, dtype=float)[self._command_index]
+        if not np.isfinite(values).all():
+            bad = [j for j, v in zip(JOINT_NAMES, values) if not math.isfinite(v)]
+            self._warn('nan', f'/effort_controller/commands has non-finite values for {bad}; '
+                       'not applied', error=True)
+            return
+        self._torques[:] = values
+        self._have_command = True
+        self._last_command_wall = time.monotonic()
+        if self.mode == 'sync' and self._started and not self._paused and not self.done:
+            self._step()
+
+    def _sync_watchdog(self) -> None:
+        if self.done or self._paused:
+            return
+        if not self._started:
+            if all(self.count_publishers(t) > 0 and self.count_subscribers(t) > 0
+                   for t in self.p['wait_for_topics']):
+                self._started = True
+                self.get_logger().info('graph ready; stepping (sync mode)')
+                self._publish_state()
+            return
+        waited = time.monotonic() - max(self._last_publish_wall, self._last_command_wall)
+        if waited > self.command_timeout:
+            self._warn('timeout', f'no command for {waited:.2f} s after the state of t = '
+                       f'{self.now_ns * 1e-9:.3f} s; waiting, state re-published')
+            self._publish_state()
+
+    def _realtime_tick(self) -> None:
+        if self.done or self._paused:
+            return
+        due = int((time.monotonic() - self._wall_start) / self.p['control_period'])
+        behind = due - self._steps_done
+        if behind > 100:  # far behind (e.g. after a pause): do not try to catch up
+            self._steps_done = due - 1
+            behind = 1
+        for _ in range(max(0, behind)):
+            if time.monotonic() - self._last_command_wall > self.command_timeout:
+                if self._have_command:
+                    self._warn('timeout', f'no command for more than {self.command_timeout} s;'
+                               ' applying zero torque')
+                self._torques[:] = 0.0
+            self._step()
+            self._steps_done += 1
+            if self.done:
+                return
+        now = time.monotonic()
+        if now - self._rtf_wall >= 5.0:
+            rtf = (self.now_ns - self._rtf_sim) * 1e-9 / (now - self._rtf_wall)
+            self.get_logger().info(f'real-time factor {rtf:.3f} over the last '
+                                   f'{now - self._rtf_wall:.1f} s')
+            self._rtf_wall, self._rtf_sim = now, self.now_ns
+
+    # ------------------------------------------------------------------ services
+    def _reset_robot(self) -> None:
+        self._time_offset_ns += self.sim.time_ns + self.control_ns
+        self.sim.reset()
+        self._torques[:] = 0.0
+        self.monitor.reset(self.sim.trunk_position[0], self.now_ns)
+        self._fall_logged = False
+        self._publish_state()
+
+    def _on_reset(self, request, response):
+        self._reset_robot()
+        response.success = True
+        response.message = f'robot reset to the home pose at t = {self.now_ns * 1e-9:.3f} s'
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_pause(self, request, response):
+        self._paused = bool(request.data)
+        if not self._paused and self.mode == 'realtime':
+            self._wall_start = time.monotonic() - self._steps_done * self.p['control_period']
+        response.success = True
+        response.message = 'paused' if self._paused else 'running'
+        if not self._paused and self.mode == 'sync' and self._started:
+            self._publish_state()
+        return response
+
+    def _on_push(self, msg: Wrench) -> None:
+        f, m = msg.force, msg.torque
+        values = [f.x, f.y, f.z, m.x, m.y, m.z]
+        if not all(math.isfinite(v) for v in values):
+            self._warn('push', f'~/push has non-finite values {values}; ignored', error=True)
+            return
+        self._push_pending = (values[:3], values[3:])
+        self.get_logger().info(f'push {values[:3]} N, {values[3:]} N m for '
+                               f"{self.p['push_duration']} s")
+
+    # ------------------------------------------------------------------ misc
+    def _warn(self, key: str, text: str, error: bool = False) -> None:
+        now = time.monotonic()
+        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
+            self._warned[key] = now
+            (self.get_logger().error if error else self.get_logger().warning)(text)
+
+    def _open_viewer(self) -> None:
+        try:
+            import mujoco.viewer
+            self._viewer = mujoco.viewer.launch_passive(self.sim.model, self.sim.data)
+            self.create_timer(1 / 30, self._viewer.sync)
+        except Exception as exc:  # noqa: BLE001 - no display, no GL: run headless
+            self.get_logger().warning(f'viewer unavailable ({exc}); running headless')
+
+
+def _to_body(quat_xyzw: np.ndarray, vector: np.ndarray) -> list[float]:
+    """`vector` (world frame) expressed in the frame of orientation `quat_xyzw`."""
+    x, y, z, w = quat_xyzw.tolist()
+    vx, vy, vz = vector.tolist()
+    # v_body = R^T v: rotate by the conjugate quaternion.
+    x, y, z = -x, -y, -z
+    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)
+    return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
+            vz + w * tz + (x * ty - y * tx)]
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = BipedSimNode()
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except spec_params.ParameterError as exc:
+        print(f'biped_sim_node: error: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

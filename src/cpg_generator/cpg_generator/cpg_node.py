@@ -1,0 +1,209 @@
+"""cpg_node: the four-oscillator CPG of the thesis (eq. 5.1-5.9) as a ROS 2 node.
+
+A thin node around :func:`cpg_generator.create_cpg` (Matsuoka or Van der Pol model). Each
+/joint_states message is one update: the CPG integrates over the time since the previous
+stamp (sim time, from the stamps; the first update does not integrate) with the hip and
+knee angles and rates of that state as feedback, gated per leg by stance (foot normal force
+above `stance_force_threshold`). It publishes the joint targets theta_hat on
+/cpg/joint_targets (sensor_msgs/JointState: the four `joint_names`, positions in rad,
+stamped like the state it answers) and the neural state on /cpg/state (cpg_msgs/CpgState).
+
+Modes (parameter `mode`): in sync, the joint state and both foot wrenches of one tick are
+paired by stamp, so every run computes the same thing; in realtime, the newest wrenches are
+used.
+
+Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
+the tonic input and the feedback gains can be changed while running (`ros2 param set`),
+the others need a restart (use a preset: --ros-args --params-file <preset>.yaml).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import rclpy
+from geometry_msgs.msg import WrenchStamped
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+from cpg_generator.factory import create_cpg
+from cpg_generator.matsuoka import CpgDivergedError
+from cpg_generator.params import CPG_JOINT_NAMES, PARAMETER_SPECS, validate_parameter
+from cpg_msgs.msg import CpgState
+from node_support import parameters as spec_params
+from node_support.sync import StampPairing, stamp_ns
+
+INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
+THROTTLE_S = 2.0
+DEFAULT_STANCE_FORCE_N = 5.0
+
+
+def _validate(name, value):
+    validate_parameter(name, value)
+    return float(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
+class CpgNode(Node):
+    """Integrates the CPG once per joint state and publishes its targets and state."""
+
+    def __init__(self) -> None:
+        super().__init__('cpg_node')
+        specs = list(PARAMETER_SPECS.values())
+        values = spec_params.declare(self, specs, _validate)
+        try:
+            self.cpg = create_cpg(values)
+        except ValueError as exc:
+            raise spec_params.ParameterError(f'cpg_node: invalid parameters: {exc}') from exc
+        self.add_on_set_parameters_callback(
+            spec_params.on_set_callback(specs, _validate, self._apply))
+
+        self.joint_names = list(self.declare_parameter(
+            'joint_names', list(CPG_JOINT_NAMES), ParameterDescriptor(
+                description='the joints the four oscillators drive, in the order l_hip, '
+                'l_knee, r_hip, r_knee: read from /joint_states, named in the targets',
+                read_only=True)).value)
+        if len(self.joint_names) != 4 or len(set(self.joint_names)) != 4:
+            raise spec_params.ParameterError(
+                f'joint_names={self.joint_names}: need 4 distinct names (l_hip, l_knee, '
+                'r_hip, r_knee order)')
+        self.mode = self.declare_parameter('mode', 'sync', ParameterDescriptor(
+            description="'sync' (pair inputs by stamp) or 'realtime' (newest wrenches)",
+            read_only=True)).value
+        if self.mode not in ('sync', 'realtime'):
+            raise spec_params.ParameterError(f"mode={self.mode!r}: must be 'sync' or 'realtime'")
+        self.stance_force = self.declare_parameter(
+            'stance_force_threshold', DEFAULT_STANCE_FORCE_N, ParameterDescriptor(
+                description='a leg is in stance (its feedback active) when its foot normal '
+                'force exceeds this [N]', read_only=True, dynamic_typing=True)).value
+        if isinstance(self.stance_force, bool) or not isinstance(self.stance_force,
+                                                                 (int, float)) \
+                or not 0.0 <= self.stance_force <= 1000.0:
+            raise spec_params.ParameterError(
+                f'stance_force_threshold={self.stance_force!r} out of range [0, 1000] N')
+        self.stance_force = float(self.stance_force)
+
+        self._pairing = StampPairing(INPUTS, primary='joint_states')
+        self._index_names = None
+        self._index = None
+        self._last_stamp_ns = None
+        self._warned = {}
+        self._targets_msg = JointState(name=list(self.joint_names))
+        self._state_msg = CpgState(model=values['model'],
+                                   oscillator_names=list(self.joint_names))
+
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', qos)
+        self.pub_state = self.create_publisher(CpgState, '/cpg/state', qos)
+        self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),
+                                 qos)
+        self.create_subscription(WrenchStamped, '/left_foot/wrench',
+                                 self._on_input('left_wrench'), qos)
+        self.create_subscription(WrenchStamped, '/right_foot/wrench',
+                                 self._on_input('right_wrench'), qos)
+        self.get_logger().info(
+            f'mode={self.mode} joint_names={self.joint_names} stance_force_threshold='
+            f'{self.stance_force} N ' + ' '.join(f'{k}={v}' for k, v in values.items()))
+
+    def _apply(self, name, value) -> None:
+        self.cpg.set_parameter(name, value)
+        self.get_logger().info(f'{name} set to {value}')
+
+    def _warn(self, key: str, text: str) -> None:
+        now = time.monotonic()
+        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
+            self._warned[key] = now
+            self.get_logger().warning(text)
+
+    def _on_input(self, name: str):
+        pairing = self._pairing
+
+        def callback(msg) -> None:
+            ready = pairing.put(name, stamp_ns(msg.header.stamp), msg)
+            if self.mode == 'sync':
+                if ready:
+                    self._update(pairing.take())
+            elif name == 'joint_states' and None not in (pairing.latest('left_wrench'),
+                                                         pairing.latest('right_wrench')):
+                self._update({n: pairing.latest(n) for n in INPUTS})
+        return callback
+
+    def _joint_values(self, msg: JointState):
+        """Angles and rates of the four CPG joints from `msg`, looked up by name."""
+        if msg.name != self._index_names:
+            missing = [j for j in self.joint_names if j not in msg.name]
+            if missing:
+                raise ValueError(f'/joint_states lacks {missing}')
+            self._index = [list(msg.name).index(j) for j in self.joint_names]
+            self._index_names = list(msg.name)
+        if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name):
+            raise ValueError(f'/joint_states has {len(msg.name)} names, {len(msg.position)} '
+                             f'positions, {len(msg.velocity)} velocities; expected equal')
+        return ([msg.position[i] for i in self._index], [msg.velocity[i] for i in self._index])
+
+    def _update(self, inputs: dict) -> None:
+        joint_state = inputs['joint_states']
+        t_ns = stamp_ns(joint_state.header.stamp)
+        dt = 0.0 if self._last_stamp_ns is None else (t_ns - self._last_stamp_ns) * 1e-9
+        stance_left = inputs['left_wrench'].wrench.force.z > self.stance_force
+        stance_right = inputs['right_wrench'].wrench.force.z > self.stance_force
+        try:
+            if dt < 0:
+                raise ValueError(f'stamp went backwards by {-dt:.6f} s')
+            angles, rates = self._joint_values(joint_state)
+            self.cpg.step(dt, angles, rates, stance_left, stance_right)
+            self._last_stamp_ns = t_ns
+        except ValueError as exc:
+            self._warn('input', f'{exc}; CPG not advanced, previous targets re-sent')
+        except CpgDivergedError as exc:
+            self.get_logger().error(f'CPG diverged ({exc}); reset to its initial state')
+            self.cpg.reset()
+            self._last_stamp_ns = t_ns
+        self._publish(joint_state.header.stamp, stance_left, stance_right)
+
+    def _publish(self, stamp, stance_left: bool, stance_right: bool) -> None:
+        cpg = self.cpg
+        targets = self._targets_msg
+        targets.header.stamp = stamp
+        targets.position = cpg.targets.tolist()
+        self.pub_targets.publish(targets)
+        state = self._state_msg
+        state.header.stamp = stamp
+        state.u_extensor = cpg.u_extensor.tolist()
+        state.u_flexor = cpg.u_flexor.tolist()
+        state.v_extensor = cpg.v_extensor.tolist()
+        state.v_flexor = cpg.v_flexor.tolist()
+        state.y_extensor = cpg.y_extensor.tolist()
+        state.y_flexor = cpg.y_flexor.tolist()
+        state.feedback_extensor = cpg.feedback_extensor.tolist()
+        state.feedback_flexor = cpg.feedback_flexor.tolist()
+        state.feedback_active = [stance_left, stance_left, stance_right, stance_right]
+        state.output = cpg.targets.tolist()
+        state.tonic_input = float(cpg.tonic_input)
+        state.frequency = float(cpg.frequency_hz)
+        self.pub_state.publish(state)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = CpgNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except spec_params.ParameterError as exc:
+        print(f'cpg_node: error: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
