@@ -19,6 +19,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'gait_eval = gait_tools.gait_eval:main',
             'recorder_node = gait_tools.recorder_node:main',
             'topic_echo = gait_tools.topic_echo:main',
             'bag_info = gait_tools.bag_info:main',

@@ -33,13 +33,13 @@ from sensor_msgs.msg import JointState
 from cpg_generator.factory import create_cpg
 from cpg_generator.matsuoka import CpgDivergedError
 from cpg_generator.params import CPG_JOINT_NAMES, PARAMETER_SPECS, validate_parameter
+from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
 from node_support.sync import StampPairing, stamp_ns
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
 THROTTLE_S = 2.0
-DEFAULT_STANCE_FORCE_N = 5.0
 
 
 def _validate(name, value):
@@ -76,7 +76,7 @@ class CpgNode(Node):
         if self.mode not in ('sync', 'realtime'):
             raise spec_params.ParameterError(f"mode={self.mode!r}: must be 'sync' or 'realtime'")
         self.stance_force = self.declare_parameter(
-            'stance_force_threshold', DEFAULT_STANCE_FORCE_N, ParameterDescriptor(
+            'stance_force_threshold', STANCE_FORCE_THRESHOLD_N, ParameterDescriptor(
                 description='a leg is in stance (its feedback active) when its foot normal '
                 'force exceeds this [N]', read_only=True, dynamic_typing=True)).value
         if isinstance(self.stance_force, bool) or not isinstance(self.stance_force,
@@ -148,8 +148,8 @@ class CpgNode(Node):
         joint_state = inputs['joint_states']
         t_ns = stamp_ns(joint_state.header.stamp)
         dt = 0.0 if self._last_stamp_ns is None else (t_ns - self._last_stamp_ns) * 1e-9
-        stance_left = inputs['left_wrench'].wrench.force.z > self.stance_force
-        stance_right = inputs['right_wrench'].wrench.force.z > self.stance_force
+        stance_left = leg_in_stance(inputs['left_wrench'].wrench.force.z, self.stance_force)
+        stance_right = leg_in_stance(inputs['right_wrench'].wrench.force.z, self.stance_force)
         try:
             if dt < 0:
                 raise ValueError(f'stamp went backwards by {-dt:.6f} s')
