@@ -20,6 +20,7 @@ setup(
     entry_points={
         'console_scripts': [
             'gait_eval = gait_tools.gait_eval:main',
+            'gait_report = gait_tools.gait_report:main',
             'recorder_node = gait_tools.recorder_node:main',
             'topic_echo = gait_tools.topic_echo:main',
             'bag_info = gait_tools.bag_info:main',

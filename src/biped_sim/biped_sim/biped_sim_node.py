@@ -100,6 +100,8 @@ PARAMETER_SPECS = (
          10.0),
     Spec('duration', float, 0.0, 's', 'sim time after which the node exits; 0 runs until '
          'stopped', 0.0, 1e6),
+    Spec('progress_period', float, 0.0, 's', 'log a progress line (t, distance, speed, '
+         'touchdowns) every this much sim time; 0 disables it', 0.0, 3600.0),
     Spec('viewer', bool, False, '', 'open the MuJoCo viewer (needs a display)'),
 )
 _SPECS = {s.name: s for s in PARAMETER_SPECS}
@@ -161,6 +163,8 @@ class BipedSimNode(Node):
         self.control_ns = int(round(p['control_period'] * 1e9))
         self.duration_ns = int(round(p['duration'] * 1e9))
         self.command_timeout = p['command_timeout']
+        self.progress_ns = int(round(p['progress_period'] * 1e9))
+        self._next_progress_ns = self.progress_ns
 
         self.monitor = GaitMonitor()
         self._time_offset_ns = 0   # sim time keeps counting up across resets
@@ -175,7 +179,8 @@ class BipedSimNode(Node):
         self._warned = {}
         self.done = False
 
-        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
         self.pub_imu = self.create_publisher(Imu, '/imu', qos)
         self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
@@ -290,6 +295,12 @@ class BipedSimNode(Node):
         fallen, reason = sim.fall_status()
         self.monitor.update(t, sim.left_foot_wrench[2], sim.right_foot_wrench[2],
                             sim.trunk_position[0], fallen, reason)
+        if self.progress_ns and t >= self._next_progress_ns:
+            self._next_progress_ns += self.progress_ns
+            m = self.monitor
+            self.get_logger().info(f'progress: t = {t * 1e-9:.1f} s, distance {m.distance:.3f}'
+                                   f' m, speed {m.speed:.3f} m/s, {len(m.touchdowns)} '
+                                   f'touchdowns{", FALLEN" if m.fallen else ""}')
         if self.monitor.fallen and not self._fall_logged:
             self._fall_logged = True
             self.get_logger().warning(f'the robot fell at t = {t * 1e-9:.3f} s: '

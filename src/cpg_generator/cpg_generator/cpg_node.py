@@ -95,7 +95,8 @@ class CpgNode(Node):
         self._state_msg = CpgState(model=values['model'],
                                    oscillator_names=list(self.joint_names))
 
-        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', qos)
         self.pub_state = self.create_publisher(CpgState, '/cpg/state', qos)
         self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),

@@ -163,7 +163,7 @@ class ClosedLoop:
             hip_target[n] = targets[0]
             if trace is not None:
                 trace.store(n, t_ns, sim, targets, pitch)
-            if n == ticks:
+            if fell or n == ticks:
                 break
             if push_tick is not None and n == push_tick:
                 force = push.impulse_ns / PUSH_WINDOW_S
@@ -178,11 +178,8 @@ class ClosedLoop:
             down, reason = sim.fall_status()
             monitor.update(sim.time_ns, left[2], right[2], sim.trunk_position[0], down, reason)
             if down:
+                # the graph still answers the state of the fall tick; so does the harness
                 fell, fall_time = True, sim.time_ns * 1e-9
-                n += 1
-                times[n], trunk_x[n], hip_target[n] = (sim.time_ns * 1e-9,
-                                                       sim.trunk_position[0], targets[0])
-                break
             if progress is not None and sim.time_ns * 1e-9 >= next_progress:
                 next_progress += 1.0
                 progress({'sim_time_s': sim.time_ns * 1e-9, 'distance_m': monitor.distance,

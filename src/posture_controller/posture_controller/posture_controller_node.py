@@ -84,7 +84,8 @@ class PostureControllerNode(Node):
         self._waiting_since = None
         self._warned = {}
 
-        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.publisher = self.create_publisher(Float64MultiArray,
                                                '/effort_controller/commands', qos)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)

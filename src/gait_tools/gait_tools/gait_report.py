@@ -1,0 +1,296 @@
+"""gait_report: figures, summary.json and index.html of a recorded walk.
+
+    gait_report BAG [--out DIR] [--terrain KIND] [--slope-deg D] [--transition-m X]
+                [--preset NAME]
+
+BAG is a rosbag2 of the walking graph (scripts/walk records one; so does `ros2 bag record`
+of the same topics on a robot running these nodes). summary.json has the keys and
+definitions of gait_eval's JSON (gait_tools.metrics): the series are truncated at the first
+fallen status, as gait_eval stops at a fall, and touchdowns are counted with the same
+biped_sim GaitMonitor from the recorded foot forces. The terrain options only name the
+segments of slope_down_up (the bag does not carry the terrain). The figures follow the
+thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
+phase portraits (5.16), body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
+"""
+from __future__ import annotations
+
+import argparse
+import html
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from biped_sim.gait_monitor import GaitMonitor  # noqa: E402
+from biped_sim.model import JOINT_NAMES  # noqa: E402
+from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec  # noqa: E402
+from cpg_generator.params import CPG_JOINT_NAMES  # noqa: E402
+
+from gait_tools import metrics  # noqa: E402
+from gait_tools.harness import segment_boundaries  # noqa: E402
+from gait_tools.series import WalkSeries, read_walk  # noqa: E402
+
+
+def _unique_ticks(t: np.ndarray) -> np.ndarray:
+    """Indices of the first message of each stamp (a re-published state counts once)."""
+    _, first = np.unique(t, return_index=True)
+    return np.sort(first)
+
+
+def _at(t_source: np.ndarray, values: np.ndarray, t_wanted: np.ndarray) -> np.ndarray:
+    """Rows of `values` whose stamp equals each wanted stamp (exact sim-time match)."""
+    keys = np.round(t_source * 1e9).astype(np.int64)
+    lookup = {k: i for i, k in reversed(list(enumerate(keys)))}
+    index = [lookup[k] for k in np.round(t_wanted * 1e9).astype(np.int64)]
+    return values[index]
+
+
+def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
+    """(summary with gait_eval's keys, the truncated arrays used for the figures)."""
+    ticks = _unique_ticks(s.joints_t)
+    t = s.joints_t[ticks]
+    fell = bool(s.fallen.any())
+    fall_time = float(s.status_t[np.argmax(s.fallen)]) if fell else None
+    keep = t <= fall_time + 1e-12 if fell else np.ones_like(t, dtype=bool)
+    t = t[keep]
+    if t.size == 0:
+        raise ValueError('the bag holds no joint state')
+    trunk_x = _at(s.odom_t, s.trunk_position[:, 0], t)
+    hip_target = _at(s.targets_t, s.targets[:, 0], t)
+    lf, rf = _at(s.wrench_t, s.left_force_z, t), _at(s.wrench_t, s.right_force_z, t)
+    monitor = GaitMonitor()
+    t_ns = np.round(t * 1e9).astype(np.int64)
+    monitor.reset(trunk_x[0], int(t_ns[0]))
+    for k in range(1, t.size):
+        monitor.update(int(t_ns[k]), lf[k], rf[k], trunk_x[k])
+    touchdowns = [(tn * 1e-9, foot) for tn, foot in monitor.touchdowns]
+    wall = s.joints_wall[ticks][keep]
+    boundaries = segment_boundaries(terrain)
+    summary = metrics.summary(
+        fell=fell, fall_time_s=fall_time, sim_time_s=float(t[-1]),
+        distance_m=float(trunk_x[-1] - trunk_x[0]), touchdowns=touchdowns, times=t,
+        hip_target=hip_target,
+        segments=None if boundaries is None else metrics.segment_metrics(
+            t, trunk_x, hip_target, boundaries),
+        wall_time_s=float(wall[-1] - wall[0]) if wall.size > 1 else None)
+    rows = ticks[keep]
+    arrays = {'t': t, 'trunk_x': trunk_x, 'hip_target': hip_target,
+              'position': s.position[rows], 'velocity': s.velocity[rows],
+              'effort': s.effort[rows], 'touchdowns': touchdowns,
+              'trunk_position': _at(s.odom_t, s.trunk_position, t),
+              'trunk_orientation': _at(s.odom_t, s.trunk_orientation, t)}
+    return summary, arrays
+
+
+# ------------------------------------------------------------------------------ figures
+def _legs(ax, t, data, joint, unit):
+    for side, style in (('l', '-'), ('r', '--')):
+        ax.plot(t, data[:, JOINT_NAMES.index(f'{side}_{joint}')], style,
+                label='left' if side == 'l' else 'right', lw=1)
+    ax.set_ylabel(unit)
+    ax.legend(loc='upper right', fontsize=8)
+    ax.grid(alpha=0.3)
+
+
+def fig_joint_panels(a, field, unit, title, path):
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
+    for ax, (joint, name) in zip(axes, (('hip_pitch', 'hip'), ('knee', 'knee'),
+                                       ('ankle_pitch', 'ankle'))):
+        _legs(ax, a['t'], a[field], joint, unit)
+        ax.set_title(f'{name} {title}', fontsize=10)
+    axes[-1].set_xlabel('time [s]')
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def fig_neural(s: WalkSeries, t_end, path):
+    fig, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
+    keep = s.cpg_t <= t_end + 1e-12
+    for i, ax in enumerate(axes):
+        if s.cpg_y_extensor.size:
+            ax.plot(s.cpg_t[keep], s.cpg_y_extensor[keep, i], label='extensor y_e', lw=1)
+            ax.plot(s.cpg_t[keep], s.cpg_y_flexor[keep, i], label='flexor y_f', lw=1)
+        tk = s.targets_t <= t_end + 1e-12
+        ax.plot(s.targets_t[tk], s.targets[tk, i], 'k', label='target y_e - y_f [rad]', lw=1)
+        ax.set_title(f'oscillator {CPG_JOINT_NAMES[i]}', fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(loc='upper right', fontsize=7)
+    axes[-1].set_xlabel('time [s]')
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def fig_phase(a, path):
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    for ax, side in zip(axes, ('l', 'r')):
+        j = JOINT_NAMES.index(f'{side}_hip_pitch')
+        ax.plot(a['position'][:, j], a['velocity'][:, j], lw=0.6)
+        ax.plot(a['position'][0, j], a['velocity'][0, j], 'go', label='start')
+        ax.set_xlabel('hip angle [rad]')
+        ax.set_ylabel('hip angular velocity [rad/s]')
+        ax.set_title(f"{'left' if side == 'l' else 'right'} hip", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def fig_velocity(a, summary, path, window_s=0.5):
+    t, x = a['t'], a['trunk_x']
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    if t.size > 2:
+        dt = float(np.median(np.diff(t)))
+        k = max(1, int(round(window_s / dt)))
+        v = (x[k:] - x[:-k]) / (t[k:] - t[:-k])
+        ax.plot(t[k:] - window_s / 2, v, lw=1, label=f'trunk x velocity ({window_s} s window)')
+    ax.axhline(summary['mean_speed_mps'], color='k', ls=':', label='mean')
+    ax.set_xlabel('time [s]')
+    ax.set_ylabel('forward velocity [m/s]')
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def fig_frequency(a, path):
+    t, h = a['t'], a['hip_target']
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    if h.size > 3 and np.ptp(h) > 0.02:
+        mid = 0.5 * (np.percentile(h, 98) + np.percentile(h, 2))
+        up = np.flatnonzero((h[:-1] < mid) & (h[1:] >= mid))
+        times = t[up]
+        if times.size > 1:
+            ax.plot(times[1:], 1.0 / np.diff(times), 'o-', ms=3, lw=1,
+                    label='1 / period between up-crossings')
+    ax.set_xlabel('time [s]')
+    ax.set_ylabel('CPG frequency [Hz]')
+    ax.set_title('left hip oscillator', fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
+    """Sagittal stick figures from forward kinematics of the MuJoCo model."""
+    import mujoco
+
+    from biped_sim.simulator import BipedSim
+    sim = BipedSim(terrain=terrain)
+    model, data = sim.model, mujoco.MjData(sim.model)
+    chain = ['trunk', '{s}_thigh', '{s}_shank', '{s}_foot']
+    fig, ax = plt.subplots(figsize=(11, 3.5))
+    t = a['t']
+    picks = np.flatnonzero(np.diff(np.floor(t / every_s), prepend=-1) > 0)
+    picks = picks[t[picks] <= t[0] + span_s]
+    for n, k in enumerate(picks):
+        data.qpos[0:3] = a['trunk_position'][k]
+        x, y, z, w = a['trunk_orientation'][k]
+        data.qpos[3:7] = (w, x, y, z)
+        data.qpos[7:7 + len(JOINT_NAMES)] = a['position'][k]
+        mujoco.mj_kinematics(model, data)
+        shade = 0.2 + 0.8 * n / max(1, len(picks) - 1)
+        top = data.xpos[model.body('trunk').id] + data.xmat[model.body('trunk').id].reshape(
+            3, 3) @ np.array([0, 0, 0.06])
+        ax.plot([data.xpos[model.body('trunk').id][0], top[0]],
+                [data.xpos[model.body('trunk').id][2], top[2]], color=(0, 0, 0, shade))
+        for side, colour in (('l', (0.1, 0.3, 0.9)), ('r', (0.9, 0.3, 0.1))):
+            pts = [data.xpos[model.body(b.format(s=side)).id] for b in chain]
+            foot = model.body(f'{side}_foot').id
+            rot = data.xmat[foot].reshape(3, 3)
+            toe, heel = (data.xpos[foot] + rot @ np.array([0.0375, 0, 0]),
+                         data.xpos[foot] + rot @ np.array([-0.0375, 0, 0]))
+            xs = [p[0] for p in pts] + [toe[0], heel[0], pts[-1][0]]
+            zs = [p[2] for p in pts] + [toe[2], heel[2], pts[-1][2]]
+            ax.plot(xs, zs, color=(*colour, shade), lw=1)
+    gx = np.linspace(ax.get_xlim()[0], ax.get_xlim()[1], 200)
+    ax.plot(gx, [sim.terrain.height(v, 0.0) for v in gx], 'k', lw=1.5)
+    ax.set_aspect('equal')
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('z [m]')
+    ax.set_title(f'first {span_s} s, every {every_s} s (left blue, right red; later darker)',
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+FIGURES = [
+    ('neural_activity.png', 'Neural activity of the four oscillators (thesis Fig. 5.8)'),
+    ('torques.png', 'Torques at hip, knee and ankle (Fig. 5.10-5.12)'),
+    ('joint_angles.png', 'Joint angles (Fig. 5.13-5.15)'),
+    ('hip_phase_portraits.png', 'Hip phase portraits: the limit cycle (Fig. 5.16)'),
+    ('body_velocity.png', 'Body velocity (Fig. 5.17)'),
+    ('cpg_frequency.png', 'CPG frequency over time (Fig. 5.18)'),
+    ('stick_diagram.png', 'Stick diagram of the first steps (Fig. 5.7)'),
+]
+
+
+def write_report(bag: Path, out: Path, terrain: TerrainSpec, preset: str | None) -> dict:
+    """Write the figures, summary.json and index.html into `out`; returns the summary."""
+    s = read_walk(bag)
+    summary, a = summarize(s, terrain)
+    out.mkdir(parents=True, exist_ok=True)
+    t_end = float(a['t'][-1])
+    fig_neural(s, t_end, out / 'neural_activity.png')
+    fig_joint_panels(a, 'effort', 'torque [N m]', 'torque', out / 'torques.png')
+    fig_joint_panels(a, 'position', 'angle [rad]', 'angle', out / 'joint_angles.png')
+    fig_phase(a, out / 'hip_phase_portraits.png')
+    fig_velocity(a, summary, out / 'body_velocity.png')
+    fig_frequency(a, out / 'cpg_frequency.png')
+    fig_sticks(a, terrain, out / 'stick_diagram.png')
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    rows = ''.join(f'<tr><th>{html.escape(k)}</th><td>{html.escape(json.dumps(v))}</td></tr>'
+                   for k, v in summary.items())
+    figures = ''.join(f'<h2>{html.escape(title)}</h2><img src="{name}" alt="{title}">'
+                      for name, title in FIGURES)
+    verdict = (f"fell at {summary['fall_time_s']:.2f} s" if summary['fell']
+               else f"walked {summary['distance_m']:.2f} m in {summary['sim_time_s']:.1f} s "
+               'without falling')
+    (out / 'index.html').write_text(f"""<!doctype html>
+<html><head><meta charset="utf-8"><title>Gait report</title>
+<style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}
+img{{max-width:100%}}th{{text-align:left;padding-right:1em}}</style></head>
+<body><h1>Gait report</h1>
+<p>Bag <code>{html.escape(str(bag))}</code>; preset {html.escape(preset or 'unknown')};
+terrain {html.escape(str(terrain))}. The robot {verdict}.</p>
+<table>{rows}</table>{figures}</body></html>
+""")
+    return summary
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog='gait_report', description=__doc__.split('\n')[0])
+    parser.add_argument('bag', type=Path)
+    parser.add_argument('--out', type=Path, default=None,
+                        help='output folder (default: report/ next to the bag)')
+    parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level')
+    parser.add_argument('--slope-deg', type=float, default=0.0)
+    parser.add_argument('--transition-m', type=float, default=1.0)
+    parser.add_argument('--preset', default=None, help='the preset the run used (for the page)')
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    out = args.out or args.bag.parent / 'report'
+    try:
+        terrain = TerrainSpec(kind=args.terrain, slope_deg=args.slope_deg,
+                              transition_m=args.transition_m)
+        summary = write_report(args.bag, out, terrain, args.preset)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f'gait_report: error: {exc}', file=sys.stderr)
+        return 1
+    print(json.dumps(summary))
+    print(f'gait_report: wrote {out}/index.html', file=sys.stderr)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
