@@ -16,13 +16,15 @@ PUBLISHER = textwrap.dedent("""
     from sensor_msgs.msg import JointState
     from rclpy.qos import QoSProfile
     n = int(sys.argv[1])
+    min_subscribers = int(sys.argv[2]) if len(sys.argv) > 2 else 1
     rclpy.init()
     node = rclpy.create_node('bag_test_publisher')
     qos = QoSProfile(depth=100)
     cpg = node.create_publisher(CpgState, '/cpg/state', qos)
     joints = node.create_publisher(JointState, '/joint_states', qos)
     deadline = time.monotonic() + 20
-    while (cpg.get_subscription_count() < 1 or joints.get_subscription_count() < 1) \\
+    while (cpg.get_subscription_count() < min_subscribers
+           or joints.get_subscription_count() < 1) \\
             and time.monotonic() < deadline:
         rclpy.spin_once(node, timeout_sec=0.05)
     for i in range(n):
@@ -83,8 +85,7 @@ def test_bag_info_and_topic_echo(spawn, tmp_path, ros_env):
     recorder = start_recorder(spawn, bag)
     echo = spawn(['scripts/run', 'gait_tools', 'topic_echo', '/cpg/state', '--once',
                   '--timeout', '30'])
-    time.sleep(1.0)
-    publisher = spawn([sys.executable, '-c', PUBLISHER, '20'])
+    publisher = spawn([sys.executable, '-c', PUBLISHER, '20', '2'])
     out, err = echo.communicate(timeout=60)
     assert echo.returncode == 0, err
     assert 'model: matsuoka' in out and 'tonic_input:' in out and out.rstrip().endswith('---')

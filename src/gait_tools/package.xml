@@ -14,6 +14,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>cpg_msgs</exec_depend>
+  <exec_depend>node_support</exec_depend>
   <exec_depend>cpg_generator</exec_depend>
   <exec_depend>biped_sim</exec_depend>
   <exec_depend>posture_controller</exec_depend>

@@ -48,6 +48,7 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
+from node_support.executor import spin
 
 THROTTLE_S = 2.0
 
@@ -457,8 +458,7 @@ def main(args=None) -> int:
     node = None
     try:
         node = BipedSimNode()
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        spin(node, until=lambda: node.done)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except spec_params.ParameterError as exc:

@@ -32,10 +32,12 @@ from sensor_msgs.msg import JointState
 
 from cpg_generator.factory import create_cpg
 from cpg_generator.matsuoka import CpgDivergedError
-from cpg_generator.params import CPG_JOINT_NAMES, PARAMETER_SPECS, validate_parameter
+from cpg_generator.params import (CPG_JOINT_NAMES, PARAMETER_SPECS, parameter_names,
+                                  validate_parameter)
 from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
+from node_support.executor import spin
 from node_support.sync import StampPairing, stamp_ns
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
@@ -59,7 +61,7 @@ class CpgNode(Node):
         except ValueError as exc:
             raise spec_params.ParameterError(f'cpg_node: invalid parameters: {exc}') from exc
         self.add_on_set_parameters_callback(
-            spec_params.on_set_callback(specs, _validate, self._apply))
+            spec_params.on_set_callback(specs, self._validate_live, self._apply))
 
         self.joint_names = list(self.declare_parameter(
             'joint_names', list(CPG_JOINT_NAMES), ParameterDescriptor(
@@ -108,6 +110,11 @@ class CpgNode(Node):
         self.get_logger().info(
             f'mode={self.mode} joint_names={self.joint_names} stance_force_threshold='
             f'{self.stance_force} N ' + ' '.join(f'{k}={v}' for k, v in values.items()))
+
+    def _validate_live(self, name, value):
+        if name not in parameter_names(self.cpg.model):
+            raise ValueError(f'{name} is not a parameter of the {self.cpg.model} model')
+        return _validate(name, value)
 
     def _apply(self, name, value) -> None:
         self.cpg.set_parameter(name, value)
@@ -193,7 +200,7 @@ def main(args=None) -> int:
     node = None
     try:
         node = CpgNode()
-        rclpy.spin(node)
+        spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except spec_params.ParameterError as exc:

@@ -24,6 +24,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
+from node_support.executor import spin
 
 
 def message_class(msgtype: str):
@@ -88,7 +89,7 @@ def main(args=None) -> int:
     node = None
     try:
         node = RecorderNode()
-        rclpy.spin(node)
+        spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FileExistsError) as exc:

@@ -33,6 +33,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
+from node_support.executor import spin
 from node_support.sync import StampPairing, stamp_ns
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
@@ -235,7 +236,7 @@ def main(args=None) -> int:
     node = None
     try:
         node = PostureControllerNode()
-        rclpy.spin(node)
+        spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except spec_params.ParameterError as exc:

@@ -1,0 +1,52 @@
+"""Central pattern generators for biped hip and knee pitch (thesis chapters 4-5, appendix A).
+
+Pure core (numpy + yaml, no ROS): Matsuoka neurons, networks and the four-oscillator CPG
+(:mod:`.matsuoka`), Van der Pol oscillators and their four-oscillator CPG
+(:mod:`.van_der_pol`), oscillation conditions (:mod:`.conditions`), trace analysis
+(:mod:`.analysis`), parameter specs and presets (:mod:`.params`), and the ``oscillator_lab``
+command line tool (:mod:`.oscillator_lab`).
+"""
+
+from .conditions import OscillationConditionWarning
+from .factory import cpg_from_preset, create_cpg
+from .matsuoka import (
+    CpgDivergedError,
+    MatsuokaCpg,
+    MatsuokaNetwork,
+    MatsuokaNeuron,
+    four_neuron_network,
+    two_neuron_oscillator,
+)
+from .params import (
+    CPG_JOINT_NAMES,
+    PARAMETER_SPECS,
+    MatsuokaCpgParams,
+    VanDerPolCpgParams,
+    load_params_file,
+    load_preset,
+    preset_path,
+    validate_parameter,
+)
+from .van_der_pol import VanDerPolCpg, VanDerPolOscillator
+
+__all__ = [
+    'CPG_JOINT_NAMES',
+    'PARAMETER_SPECS',
+    'CpgDivergedError',
+    'MatsuokaCpg',
+    'MatsuokaCpgParams',
+    'MatsuokaNetwork',
+    'MatsuokaNeuron',
+    'OscillationConditionWarning',
+    'VanDerPolCpg',
+    'VanDerPolCpgParams',
+    'VanDerPolOscillator',
+    'cpg_from_preset',
+    'create_cpg',
+    'four_neuron_network',
+    'load_params_file',
+    'load_preset',
+    'preset_path',
+    'two_neuron_oscillator',
+    'validate_parameter',
+]
