@@ -9,7 +9,7 @@ Modes (parameter `mode`):
 - sync (default): publish tick t, wait for the command that answers it, step, publish
   t + control_period. Nothing else paces it, so it runs as fast as the graph allows and two
   runs give the same messages. Stepping starts once every topic in `wait_for_topics` has a
-  publisher and a subscriber. If no command comes within `command_timeout` (wall clock), it
+  publisher and a subscriber. If no command comes within `sync_timeout` (wall clock), it
   warns (throttled) and publishes tick t again, so a restarted controller picks the run up.
 - realtime: steps at wall-clock pace and holds the last command; a command older than
   `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would.
@@ -88,9 +88,10 @@ PARAMETER_SPECS = (
          'per joint, in joint_names order'),
     Spec('joints', list, list(JOINT_NAMES), '', 'order of the values in '
          '/effort_controller/commands'),
-    Spec('command_timeout', float, 0.1, 's', 'sync: wall time before warning and '
-         're-publishing the state; realtime: age after which zero torque is applied',
-         0.001, 60.0),
+    Spec('command_timeout', float, 0.1, 's', 'realtime: a command older than this (wall '
+         'clock) is replaced by zero torque', 0.001, 60.0),
+    Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
+         'and re-publishing the state', 0.01, 60.0),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
          'sync: start stepping once each of these has a publisher and a subscriber'),
     Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
@@ -164,6 +165,7 @@ class BipedSimNode(Node):
         self.control_ns = int(round(p['control_period'] * 1e9))
         self.duration_ns = int(round(p['duration'] * 1e9))
         self.command_timeout = p['command_timeout']
+        self.sync_timeout = p['sync_timeout']
         self.progress_ns = int(round(p['progress_period'] * 1e9))
         self._next_progress_ns = self.progress_ns
 
@@ -360,7 +362,7 @@ class BipedSimNode(Node):
                 self._publish_state()
             return
         waited = time.monotonic() - max(self._last_publish_wall, self._last_command_wall)
-        if waited > self.command_timeout:
+        if waited > self.sync_timeout:
             self._warn('timeout', f'no command for {waited:.2f} s after the state of t = '
                        f'{self.now_ns * 1e-9:.3f} s; waiting, state re-published')
             self._publish_state()

@@ -1,0 +1,81 @@
+"""cpg_node as a process: one CpgState and one target message per joint state, live
+parameter changes validated."""
+import math
+
+from geometry_msgs.msg import WrenchStamped
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from ros_helpers import get_parameter, set_parameters, spin_until, wait_for_subscribers
+from sensor_msgs.msg import JointState
+
+from cpg_msgs.msg import CpgState
+
+NODE = ['scripts/run', 'cpg_generator', 'cpg_node']
+JOINTS = ['l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee']
+
+
+class Driver:
+    def __init__(self, node):
+        qos = QoSProfile(depth=100)
+        self.node = node
+        self.joints = node.create_publisher(JointState, '/joint_states', qos)
+        self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
+        self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
+        self.states, self.targets = [], []
+        node.create_subscription(CpgState, '/cpg/state', self.states.append, qos)
+        node.create_subscription(JointState, '/cpg/joint_targets', self.targets.append, qos)
+        assert wait_for_subscribers(node, [self.joints, self.left, self.right])
+        assert spin_until(node, lambda: node.count_publishers('/cpg/state') > 0
+                          and node.count_publishers('/cpg/joint_targets') > 0)
+
+    def tick(self, t_ns, left_force=20.0, right_force=0.0):
+        sec, nsec = divmod(t_ns, 1_000_000_000)
+        js = JointState(name=JOINTS + ['l_ankle_pitch'], position=[0.1, 0.2, -0.1, 0.2, 0.0],
+                        velocity=[0.0] * 5)
+        left, right = WrenchStamped(), WrenchStamped()
+        left.wrench.force.z, right.wrench.force.z = left_force, right_force
+        for m in (js, left, right):
+            m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
+        self.left.publish(left)
+        self.right.publish(right)
+        self.joints.publish(js)
+
+
+def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
+    spawn(NODE + ['--ros-args', '-p', 'w_extensor_flexor:=2.6'])
+    driver = Driver(ros_node)
+    for k in range(50):  # one tick in flight at a time, as the simulator does in sync mode
+        driver.tick(k * 1_000_000)
+        assert spin_until(ros_node, lambda: len(driver.states) > k and len(driver.targets) > k)
+    spin_until(ros_node, lambda: False, timeout=0.3)
+    assert len(driver.states) == 50 and len(driver.targets) == 50
+    last = driver.states[-1]
+    assert last.model == 'matsuoka'
+    assert list(last.oscillator_names) == JOINTS
+    for field in ('u_extensor', 'u_flexor', 'v_extensor', 'v_flexor', 'y_extensor',
+                  'y_flexor', 'feedback_extensor', 'feedback_flexor', 'output'):
+        values = list(getattr(last, field))
+        assert len(values) == 4 and all(math.isfinite(v) for v in values), field
+    assert list(last.feedback_active) == [True, True, False, False]
+    assert last.tonic_input == 5.0
+    # the neural state moved (the first update does not integrate, the rest do)
+    assert list(driver.states[0].u_extensor) != list(last.u_extensor)
+    stamps = [m.header.stamp.nanosec for m in driver.targets]
+    assert stamps == [k * 1_000_000 for k in range(50)]
+    assert list(driver.targets[-1].name) == JOINTS
+    assert list(driver.targets[-1].position) == list(last.output)
+
+
+def test_live_tonic_input_change_and_rejection(spawn, ros_node):
+    spawn(NODE)
+    driver = Driver(ros_node)
+    ok = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=6.0)])
+    assert ok[0].successful
+    driver.tick(0)
+    assert spin_until(ros_node, lambda: driver.states)
+    assert driver.states[-1].tonic_input == 6.0
+    bad = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=-1.0)])
+    assert not bad[0].successful and 'tonic_input' in bad[0].reason
+    assert get_parameter(ros_node, 'cpg_node', 'tonic_input') == 6.0
+    read_only = set_parameters(ros_node, 'cpg_node', [Parameter('tau_membrane', value=0.2)])
+    assert not read_only[0].successful
