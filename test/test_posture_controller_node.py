@@ -45,7 +45,6 @@ class Driver:
 
     def _messages(self, sec, nsec, names, positions, velocities, targets, pitch, forces,
                   imu_quat):
-        out = []
         t = JointState(name=list(CPG_JOINT_NAMES), position=list(targets))
         imu = Imu()
         if imu_quat is None:

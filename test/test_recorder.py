@@ -5,7 +5,6 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 
 from gait_tools.bag import bag_summary, read_messages
 

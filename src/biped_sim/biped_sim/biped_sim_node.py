@@ -30,10 +30,8 @@ import sys
 import time
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -48,7 +46,7 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
-from node_support.executor import spin
+from node_support.executor import run_node
 
 THROTTLE_S = 2.0
 
@@ -456,21 +454,7 @@ def _to_body(quat_xyzw: np.ndarray, vector: np.ndarray) -> list[float]:
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = BipedSimNode()
-        spin(node, until=lambda: node.done)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except spec_params.ParameterError as exc:
-        print(f'biped_sim_node: error: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(BipedSimNode, 'biped_sim_node', args, done=lambda node: node.done)
 
 
 if __name__ == '__main__':

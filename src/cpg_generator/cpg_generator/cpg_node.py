@@ -22,10 +22,8 @@ import math
 import sys
 import time
 
-import rclpy
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -37,7 +35,7 @@ from cpg_generator.params import (CPG_JOINT_NAMES, PARAMETER_SPECS, parameter_na
 from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
-from node_support.executor import spin
+from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
@@ -196,21 +194,7 @@ class CpgNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = CpgNode()
-        spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except spec_params.ParameterError as exc:
-        print(f'cpg_node: error: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(CpgNode, 'cpg_node', args)
 
 
 if __name__ == '__main__':

@@ -17,14 +17,13 @@ from __future__ import annotations
 import importlib
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
-from node_support.executor import spin
+from node_support.executor import run_node
+from node_support.parameters import ParameterError
 
 
 def message_class(msgtype: str):
@@ -51,14 +50,17 @@ class RecorderNode(Node):
                                 integer_range=[IntegerRange(from_value=1, to_value=100000,
                                                             step=1)])).value
         if not output:
-            raise ValueError('parameter output is empty: give the bag folder to create, '
+            raise ParameterError('parameter output is empty: give the bag folder to create, '
                              'e.g. --ros-args -p output:=runs/my_walk/bag')
         unknown = [t for t in topics if t not in GRAPH_TOPICS]
         if unknown:
-            raise ValueError(f'topics {unknown} are not topics of the walking graph; known: '
+            raise ParameterError(f'topics {unknown} are not topics of the walking graph; known: '
                              f'{sorted(GRAPH_TOPICS)}')
         selected = {t: GRAPH_TOPICS[t] for t in topics}
-        self.writer = BagWriter(output, selected, storage=storage)
+        try:
+            self.writer = BagWriter(output, selected, storage=storage)
+        except ValueError as exc:
+            raise ParameterError(str(exc)) from exc
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
@@ -77,6 +79,11 @@ class RecorderNode(Node):
             write(topic, clock.now().nanoseconds, data)
         return on_message
 
+    def destroy_node(self) -> None:
+        """Finalise the bag, then destroy the node."""
+        self.close()
+        super().destroy_node()
+
     def close(self) -> None:
         """Finalise the bag and log what it holds."""
         self.writer.close()
@@ -85,22 +92,7 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = RecorderNode()
-        spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, FileExistsError) as exc:
-        print(f'recorder_node: error: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(RecorderNode, 'recorder_node', args)
 
 
 if __name__ == '__main__':

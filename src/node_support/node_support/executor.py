@@ -1,15 +1,22 @@
-"""Spinning a node until rclpy shuts down (Ctrl-C, SIGTERM) or a condition holds.
+"""Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's default single-threaded executor. The experimental EventsExecutor has a lower
-per-message overhead, but with it the nodes here neither received their subscriptions in
-sync mode nor stopped on SIGINT/SIGTERM (seen with rclpy 7.1.6), so it is not used.
+rclpy's default single-threaded executor, one instance reused for the whole run. The
+experimental EventsExecutor has a lower per-message overhead, but with it the nodes here
+neither received their subscriptions in sync mode nor stopped on SIGINT/SIGTERM (seen with
+rclpy 7.1.6), so it is not used.
 """
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+from node_support.parameters import ParameterError
+
+EXIT_OK = 0
+EXIT_BAD_PARAMETER = 2
 
 
 def spin(node, until: Callable[[], bool] | None = None) -> None:
@@ -22,3 +29,27 @@ def spin(node, until: Callable[[], bool] | None = None) -> None:
     finally:
         executor.remove_node(node)
         executor.shutdown()
+
+
+def run_node(make_node: Callable[[], object], name: str, args=None,
+             done: Callable[[object], bool] | None = None) -> int:
+    """The `main()` of a node: init, build, spin, clean shutdown.
+
+    Returns EXIT_OK after Ctrl-C, SIGTERM or `done(node)`; EXIT_BAD_PARAMETER (after
+    printing the reason) when the node rejects a start-up parameter or its files.
+    """
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make_node()
+        spin(node, until=None if done is None else (lambda: done(node)))
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ParameterError, FileExistsError) as exc:
+        print(f'{name}: error: {exc}', file=sys.stderr)
+        return EXIT_BAD_PARAMETER
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return EXIT_OK

@@ -23,17 +23,15 @@ import sys
 import time
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
-from node_support.executor import spin
+from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
@@ -232,21 +230,7 @@ class PostureControllerNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = PostureControllerNode()
-        spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except spec_params.ParameterError as exc:
-        print(f'posture_controller_node: error: {exc}', file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(PostureControllerNode, 'posture_controller_node', args)
 
 
 if __name__ == '__main__':
