@@ -77,3 +77,65 @@ def test_wrong_length_and_nan_commands_are_rejected(spawn, ros_node):
     sim.terminate()
     _, err = sim.communicate(timeout=20)
     assert 'expected 10' in err and 'non-finite' in err
+
+
+def call(node, kind, name, request, timeout=10.0):
+    client = node.create_client(kind, name)
+    assert spin_until(node, client.service_is_ready, timeout), f'no service {name}'
+    future = client.call_async(request)
+    assert spin_until(node, future.done, timeout)
+    return future.result()
+
+
+def test_pause_reset_and_push(spawn, ros_node):
+    from geometry_msgs.msg import Wrench
+    from nav_msgs.msg import Odometry
+    from std_srvs.srv import SetBool, Trigger
+    spawn(NODE)
+    rec = Recorder(ros_node)
+    odom = []
+    ros_node.create_subscription(Odometry, '/ground_truth/odom', odom.append,
+                                 QoSProfile(depth=100))
+    push = ros_node.create_publisher(Wrench, '/biped_sim_node/push', QoSProfile(depth=10))
+    assert spin_until(ros_node, lambda: rec.count() >= 1)
+    zero = Float64MultiArray(data=[0.0] * 10)
+
+    def step(n):
+        for _ in range(n):
+            before = max(stamp(m) for m in rec.received['joints'])
+            rec.commands.publish(zero)
+            assert spin_until(ros_node, lambda: max(stamp(m) for m in rec.received['joints'])
+                              > before)
+
+    assert call(ros_node, SetBool, '/biped_sim_node/pause', SetBool.Request(data=True)).success
+    rec.commands.publish(zero)
+    spin_until(ros_node, lambda: False, timeout=0.5)
+    assert max(stamp(m) for m in rec.received['joints']) == 0   # paused: no step
+    call(ros_node, SetBool, '/biped_sim_node/pause', SetBool.Request(data=False))
+    step(5)
+    t_before = max(stamp(m) for m in rec.received['joints'])
+    result = call(ros_node, Trigger, '/biped_sim_node/reset', Trigger.Request())
+    assert result.success and 'reset' in result.message
+    # sim time keeps counting up across a reset
+    assert spin_until(ros_node, lambda: max(stamp(m) for m in rec.received['joints'])
+                      > t_before)
+    assert wait_for_subscribers(ros_node, [push])
+    push.publish(Wrench())            # a zero push changes nothing
+    wrench = Wrench()
+    wrench.force.x = 20.0            # 20 N for the default 0.1 s: 2 N s on 2.8 kg
+    push.publish(wrench)
+    spin_until(ros_node, lambda: False, timeout=0.3)
+    step(60)
+    assert odom[-1].twist.twist.linear.x > 0.2
+
+
+def test_realtime_mode_applies_zero_torque_after_the_command_timeout(spawn, ros_node):
+    spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p', 'mode:=realtime',
+           '-p', 'command_timeout:=0.1'])
+    rec = Recorder(ros_node)
+    command = Float64MultiArray(data=[1.0] * 10)
+    rec.commands.publish(command)
+    assert spin_until(ros_node, lambda: any(m.effort[0] == 1.0
+                                            for m in rec.received['joints']))
+    spin_until(ros_node, lambda: False, timeout=0.5)
+    assert list(rec.received['joints'][-1].effort) == [0.0] * 10
