@@ -20,6 +20,7 @@ setup(
         'console_scripts': [
             'gait_eval = gait_tools.gait_eval:main',
             'gait_report = gait_tools.gait_report:main',
+            'gait_search = gait_tools.gait_search:main',
             'recorder_node = gait_tools.recorder_node:main',
             'topic_echo = gait_tools.topic_echo:main',
             'bag_info = gait_tools.bag_info:main',

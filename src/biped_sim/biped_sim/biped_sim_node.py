@@ -1,8 +1,8 @@
 """biped_sim_node: the MuJoCo biped of thesis Table 5.1 as a ROS 2 simulator node.
 
 A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
-of tick t, all stamped t (sim time): /imu, /left_foot/wrench, /right_foot/wrench,
-/ground_truth/odom, /gait/status, /clock and, last, /joint_states. It applies the torques
+of tick t, all stamped t (sim time), in this order: /clock, /imu, /left_foot/wrench,
+/right_foot/wrench, /ground_truth/odom, /gait/status and, last, /joint_states. It applies the torques
 of /effort_controller/commands (Float64MultiArray in the order of the `joints` parameter).
 
 Modes (parameter `mode`):
@@ -152,7 +152,7 @@ class BipedSimNode(Node):
                 initial_pose=[float(v) for v in p['initial_pose']] or None,
                 fall_height=p['fall_height'], fall_tilt_deg=p['fall_tilt_deg'])
         except ValueError as exc:
-            raise spec_params.ParameterError(f'biped_sim_node: invalid parameter: {exc}')
+            raise spec_params.ParameterError(f'invalid parameter: {exc}') from exc
         joints = list(p['joints'])
         if sorted(joints) != sorted(JOINT_NAMES):
             raise spec_params.ParameterError(

@@ -13,8 +13,8 @@ paired by stamp, so every run computes the same thing; in realtime, the newest w
 used.
 
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
-the tonic input and the feedback gains can be changed while running (`ros2 param set`),
-the others need a restart (use a preset: --ros-args --params-file <preset>.yaml).
+the tonic input, the feedback gains, the standing angles and the output gains and offsets
+can be changed while running (`ros2 param set`), the others need a restart (use a preset: --ros-args --params-file <preset>.yaml).
 """
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ class CpgNode(Node):
         try:
             self.cpg = create_cpg(values)
         except ValueError as exc:
-            raise spec_params.ParameterError(f'cpg_node: invalid parameters: {exc}') from exc
+            raise spec_params.ParameterError(f'invalid parameters: {exc}') from exc
         self.add_on_set_parameters_callback(
             spec_params.on_set_callback(specs, self._validate_live, self._apply))
 

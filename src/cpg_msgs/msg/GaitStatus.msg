@@ -5,7 +5,8 @@
 
 std_msgs/Header header
 
-# Which feet carry load (normal force above the simulator's contact threshold).
+# Which feet carry load: a foot becomes loaded above 5 N and unloaded below 2 N of normal force
+# (hysteresis, biped_sim.gait_monitor).
 uint8 STANCE_NONE=0
 uint8 STANCE_LEFT=1
 uint8 STANCE_RIGHT=2
@@ -27,5 +28,6 @@ float64 trunk_height
 # True once the robot has fallen (trunk too low or tilted too far); stays true until reset.
 bool fallen
 
-# Why it fell ("trunk height 0.081 m < 0.12 m", "tilt 61 deg > 45 deg"); empty if not fallen.
+# Why it fell, e.g. "trunk height 0.142 m above the ground is below fall_height 0.150 m" or
+# "trunk tilt 47.3 deg exceeds fall_tilt_deg 45.0"; empty if not fallen.
 string fall_reason

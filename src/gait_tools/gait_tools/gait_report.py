@@ -7,8 +7,9 @@ BAG is a rosbag2 of the walking graph (scripts/walk records one; so does `ros2 b
 of the same topics on a robot running these nodes). summary.json has the keys and
 definitions of gait_eval's JSON (gait_tools.metrics): the series are truncated at the first
 fallen status, as gait_eval stops at a fall, and touchdowns are counted with the same
-biped_sim GaitMonitor from the recorded foot forces. The terrain options only name the
-segments of slope_down_up (the bag does not carry the terrain). The figures follow the
+biped_sim GaitMonitor from the recorded foot forces. The bag does not carry the terrain:
+the terrain options name the segments of slope_down_up and set the ground drawn under the
+stick diagram (an uneven ground is drawn flat: its height field is not recorded). The figures follow the
 thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
 phase portraits (5.16), body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
 """

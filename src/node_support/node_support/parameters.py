@@ -67,7 +67,7 @@ def declare(node, specs: Iterable, validate: Validator) -> dict[str, Any]:
             param = node.declare_parameter(spec.name, spec.default, describe(spec))
             values[spec.name] = validate(spec.name, param.value)
         except (ValueError, TypeError, InvalidParameterValueException) as exc:
-            raise ParameterError(f'{node.get_name()}: invalid parameter: {exc}') from exc
+            raise ParameterError(f'invalid parameter: {exc}') from exc
     return values
 
 

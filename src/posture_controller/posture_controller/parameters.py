@@ -77,7 +77,7 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
                   'saturation of the ankle pitch torque'),
     ParameterSpec('hip_roll_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
                   'saturation of the hip roll torque'),
-    ParameterSpec('ankle_roll_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
+    ParameterSpec('ankle_roll_torque_limit', float, 5.0, 'N m', 0.0, 1000.0,
                   'saturation of the ankle roll torque'),
     # Stance detection (hysteresis on the foot normal force; total weight is about 27 N).
     ParameterSpec('stance_threshold_on', float, 5.0, 'N', 0.0, 1000.0,

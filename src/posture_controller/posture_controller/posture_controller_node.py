@@ -48,7 +48,10 @@ class PostureControllerNode(Node):
     def __init__(self) -> None:
         super().__init__('posture_controller_node')
         values = spec_params.declare(self, PARAMETER_SPECS, validate_parameter)
-        self.controller = PostureController(PostureControllerParams.from_dict(values))
+        try:
+            self.controller = PostureController(PostureControllerParams.from_dict(values))
+        except ValueError as exc:  # cross-checks, e.g. stance_threshold_off <= _on
+            raise spec_params.ParameterError(f'invalid parameters: {exc}') from exc
         self.add_on_set_parameters_callback(spec_params.on_set_callback(
             PARAMETER_SPECS, self._validate_live, self.controller.set_parameter))
 

@@ -37,7 +37,7 @@ def test_joint_limit_and_torque_limit_defaults():
         'hip_roll_torque_limit', 'ankle_roll_torque_limit')}
     assert limits == {'hip_torque_limit': 10.0, 'knee_torque_limit': 10.0,
                       'ankle_torque_limit': 5.0, 'hip_roll_torque_limit': 10.0,
-                      'ankle_roll_torque_limit': 10.0}
+                      'ankle_roll_torque_limit': 5.0}
 
 
 def test_specs_are_complete_and_consistent():
