@@ -158,7 +158,7 @@ def test_torques_are_saturated_per_joint():
     torques = controller.compute(-q, np.zeros(10), [0.5, 0.8, 0.5, 0.8], 0.5, 5.0,
                                  STANCE_N, STANCE_N)
     limits = controller.torque_limits
-    np.testing.assert_array_equal(limits, [10, 10, 10, 5, 10, 10, 10, 10, 5, 10])
+    np.testing.assert_array_equal(limits, [10, 10, 10, 5, 5, 10, 10, 10, 5, 5])
     # Every law here asks for far more than its limit.
     np.testing.assert_allclose(np.abs(torques), limits)
 
