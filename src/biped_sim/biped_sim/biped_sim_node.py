@@ -8,11 +8,13 @@ of /effort_controller/commands (Float64MultiArray in the order of the `joints` p
 Modes (parameter `mode`):
 - sync (default): publish tick t, wait for the command that answers it, step, publish
   t + control_period. Nothing else paces it, so it runs as fast as the graph allows and two
-  runs give the same messages. Stepping starts once every topic in `wait_for_topics` has a
-  publisher and a subscriber. If no command comes within `sync_timeout` (wall clock), it
+  runs give the same messages. If no command comes within `sync_timeout` (wall clock), it
   warns (throttled) and publishes tick t again, so a restarted controller picks the run up.
 - realtime: steps at wall-clock pace and holds the last command; a command older than
   `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would.
+
+In both modes stepping starts once every topic in `wait_for_topics` has a publisher and a
+subscriber (by default /joint_states and /effort_controller/commands: a controller is there).
 
 Services: ~/reset (std_srvs/Trigger): the robot back to the home pose; sim time keeps
 counting up (stamps never go backwards), the gait status counters restart.
@@ -91,7 +93,7 @@ PARAMETER_SPECS = (
     Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
          'and re-publishing the state', 0.01, 60.0),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
-         'sync: start stepping once each of these has a publisher and a subscriber'),
+         'start stepping once each of these has a publisher and a subscriber'),
     Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
          'lower than this above the ground', 0.0, 0.3),
     Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
@@ -174,7 +176,7 @@ class BipedSimNode(Node):
         self._last_command_wall = -math.inf
         self._last_publish_wall = time.monotonic()
         self._paused = False
-        self._started = self.mode == 'realtime'
+        self._started = False
         self._push_pending = None
         self._fall_logged = False
         self._warned = {}
@@ -197,12 +199,9 @@ class BipedSimNode(Node):
         self._make_messages()
         self.monitor.reset(self.sim.trunk_position[0], 0)
 
-        if self.mode == 'sync':
-            self.create_timer(0.02, self._sync_watchdog)
-        else:
-            self._wall_start = time.monotonic()
+        self.create_timer(0.02, self._watchdog)
+        if self.mode == 'realtime':
             self._steps_done = 0
-            self._rtf_wall, self._rtf_sim = self._wall_start, 0
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
             f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
@@ -210,8 +209,6 @@ class BipedSimNode(Node):
             f"torque_limits={self.sim.torque_limits.tolist()} N m")
         if p['viewer']:
             self._open_viewer()
-        if self.mode == 'realtime':
-            self._publish_state()
 
     # ------------------------------------------------------------------ messages
     def _make_messages(self) -> None:
@@ -349,15 +346,21 @@ class BipedSimNode(Node):
         if self.mode == 'sync' and self._started and not self._paused and not self.done:
             self._step()
 
-    def _sync_watchdog(self) -> None:
+    def _watchdog(self) -> None:
+        """Start once the graph is connected; in sync mode, re-send a state left unanswered."""
         if self.done or self._paused:
             return
         if not self._started:
             if all(self.count_publishers(t) > 0 and self.count_subscribers(t) > 0
                    for t in self.p['wait_for_topics']):
                 self._started = True
-                self.get_logger().info('graph ready; stepping (sync mode)')
+                self._wall_start = time.monotonic()
+                self._rtf_wall, self._rtf_sim = self._wall_start, self.now_ns
+                self._last_command_wall = self._wall_start  # the timeout counts from here
+                self.get_logger().info(f'graph ready; stepping ({self.mode} mode)')
                 self._publish_state()
+            return
+        if self.mode != 'sync':
             return
         waited = time.monotonic() - max(self._last_publish_wall, self._last_command_wall)
         if waited > self.sync_timeout:
@@ -366,7 +369,7 @@ class BipedSimNode(Node):
             self._publish_state()
 
     def _realtime_tick(self) -> None:
-        if self.done or self._paused:
+        if self.done or self._paused or not self._started:
             return
         due = int((time.monotonic() - self._wall_start) / self.p['control_period'])
         behind = due - self._steps_done
@@ -408,7 +411,7 @@ class BipedSimNode(Node):
 
     def _on_pause(self, request, response):
         self._paused = bool(request.data)
-        if not self._paused and self.mode == 'realtime':
+        if not self._paused and self.mode == 'realtime' and self._started:
             self._wall_start = time.monotonic() - self._steps_done * self.p['control_period']
         response.success = True
         response.message = 'paused' if self._paused else 'running'

@@ -1,0 +1,217 @@
+#!/usr/bin/env python3
+"""How fast the product does its job on this machine, measured side by side in one run.
+
+    source scripts/env.sh && python bench/perf.py [--graph-seconds S] [--realtime-seconds S]
+                                                  [--search-seconds S] [--preset NAME]
+
+Prints one table:
+ 1. raw MuJoCo step rate of the model (mj_step alone) and BipedSim ticks/s with the ground;
+ 2. gait_eval's in-process real-time factor;
+ 3. the three-node graph in sync mode at 1 ms control (scripts/walk, recorder included):
+    real-time factor with start-up excluded, closed-loop ticks/s, per-hop latency p50/p99 and
+    the CPU % of each process;
+ 4. realtime mode: achieved loop rate and the fraction of control periods whose command came
+    too late (after the next state was published);
+ 5. search throughput: ten-second in-process rollouts per minute on all cores;
+ 6. the ratio graph / in-process, and graph RTF for control periods of 0.5, 1, 2 and 5 ms.
+
+Latencies come from the recorder's receive times (one clock, one process): sim -> cpg is
+/joint_states(t) to /cpg/joint_targets(t), cpg -> controller is that to the command answering
+t, controller -> sim is the command to /joint_states(t + period). They include each node's
+compute time. Not a test: the figures vary with what else runs on the machine.
+"""
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def raw_mujoco(steps=20000):
+    from biped_sim.simulator import BipedSim
+    sim = BipedSim()
+    model, data = sim.model, sim.data
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+    raw = steps / (time.perf_counter() - t0)
+    sim.reset()
+    zero = np.zeros(10)
+    ticks = steps // 4
+    t0 = time.perf_counter()
+    for _ in range(ticks):
+        sim.step(zero)
+        if sim.fall_status()[0]:
+            sim.reset()
+    return raw, ticks / (time.perf_counter() - t0)
+
+
+def harness_rtf(preset, seconds=10.0):
+    from biped_sim.terrain import TerrainSpec
+    from gait_tools.harness import ClosedLoop, load_preset
+    result = ClosedLoop(load_preset(preset), TerrainSpec()).run(seconds)
+    return result['real_time_factor'], result
+
+
+def _rollout(preset):
+    from biped_sim.terrain import TerrainSpec
+    from gait_tools.harness import ClosedLoop, load_preset
+    ClosedLoop(load_preset(preset), TerrainSpec()).run(10.0)
+    return 1
+
+
+def search_throughput(preset, seconds):
+    """Ten-second rollouts per minute, one worker per core, for `seconds` of wall time."""
+    workers = os.cpu_count() or 1
+    done = 0
+    deadline = time.monotonic() + seconds
+    with multiprocessing.Pool(workers) as pool:
+        start = time.monotonic()
+        pending = [pool.apply_async(_rollout, (preset,)) for _ in range(workers)]
+        while pending:
+            pending[0].wait()
+            done += pending.pop(0).get()
+            if time.monotonic() < deadline:
+                pending.append(pool.apply_async(_rollout, (preset,)))
+        elapsed = time.monotonic() - start
+    return 60.0 * done / elapsed, workers
+
+
+def _cpu_seconds(pid):
+    with open(f'/proc/{pid}/stat') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def run_walk(out, seconds, preset, mode='sync'):
+    """scripts/walk into `out`; returns the CPU seconds of each node process."""
+    proc = subprocess.Popen([str(ROOT / 'scripts' / 'walk'), '--out', str(out), '--duration',
+                             str(seconds), '--preset', preset, '--mode', mode, '--no-report'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    cpu, started = {}, {}
+    while proc.poll() is None:
+        # the nodes are the walk script's children (scripts/run execs the node itself)
+        found = subprocess.run(['pgrep', '-P', str(proc.pid)], capture_output=True, text=True)
+        for pid in found.stdout.split():
+            try:
+                cmd = Path(f'/proc/{pid}/cmdline').read_bytes().split(b'\0')
+                name = next((Path(c.decode()).name for c in cmd
+                             if c.decode().endswith('_node')), None)
+                if name is not None:
+                    cpu[name] = _cpu_seconds(pid)
+                    started.setdefault(name, time.monotonic())
+            except OSError:
+                pass
+        time.sleep(0.5)
+    if proc.returncode != 0:
+        raise RuntimeError(f'scripts/walk failed: {proc.stderr.read()[-2000:]}')
+    now = time.monotonic()
+    return {name: 100.0 * cpu[name] / (now - started[name]) for name in cpu}
+
+
+def bag_timing(bag, skip_s=1.0):
+    """RTF, ticks/s and hop latencies [us] from a bag's receive times."""
+    from gait_tools.bag import read_messages
+    states, targets, commands = [], {}, []
+    for topic, recv, msg in read_messages(bag, ['/joint_states', '/cpg/joint_targets',
+                                                '/effort_controller/commands']):
+        if topic == '/joint_states':
+            states.append((msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec, recv))
+        elif topic == '/cpg/joint_targets':
+            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+            targets.setdefault(stamp, recv)
+        else:
+            commands.append(recv)
+    stamps = np.array([s for s, _ in states])
+    recvs = np.array([r for _, r in states], dtype=float)
+    keep = stamps >= skip_s * 1e9
+    rtf = (stamps[keep][-1] - stamps[keep][0]) / (recvs[keep][-1] - recvs[keep][0])
+    ticks_per_s = (keep.sum() - 1) / ((recvs[keep][-1] - recvs[keep][0]) * 1e-9)
+    n = min(len(states) - 1, len(commands))
+    hop1 = [targets[stamps[k]] - recvs[k] for k in range(n) if stamps[k] in targets]
+    hop2 = [commands[k] - targets[stamps[k]] for k in range(n) if stamps[k] in targets]
+    hop3 = [recvs[k + 1] - commands[k] for k in range(n)]
+    late = sum(1 for k in range(n) if commands[k] > recvs[k + 1]) / max(1, n)
+
+    def pct(values):
+        values = np.asarray(values, dtype=float) * 1e-3
+        return (float(np.percentile(values, 50)), float(np.percentile(values, 99))) \
+            if values.size else (float('nan'), float('nan'))
+    return {'rtf': float(rtf), 'ticks_per_s': float(ticks_per_s), 'sim_to_cpg': pct(hop1),
+            'cpg_to_controller': pct(hop2), 'controller_to_sim': pct(hop3),
+            'late_fraction': late}
+
+
+def preset_with_period(preset, period, directory):
+    from cpg_generator.params import load_params_file, preset_path
+    data = load_params_file(preset_path(preset))
+    data.setdefault('biped_sim_node', {})['control_period'] = period
+    path = Path(directory) / f'period_{period}.yaml'
+    path.write_text(yaml.safe_dump({node: {'ros__parameters': values}
+                                    for node, values in data.items()}))
+    return str(path)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--preset', default='default')
+    parser.add_argument('--graph-seconds', type=float, default=20.0)
+    parser.add_argument('--realtime-seconds', type=float, default=60.0)
+    parser.add_argument('--search-seconds', type=float, default=60.0)
+    parser.add_argument('--period-seconds', type=float, default=5.0)
+    args = parser.parse_args(argv)
+    rows = []
+
+    def row(what, value, target=''):
+        rows.append((what, value, target))
+        print(f'  {what:<58} {value:>18}  {target}', file=sys.stderr, flush=True)
+
+    raw, ticks = raw_mujoco()
+    row('1. raw mj_step rate [steps/s]', f'{raw:,.0f}')
+    row('   BipedSim.step with ground, 1 ms tick [ticks/s]', f'{ticks:,.0f}')
+    rtf_inproc, _ = harness_rtf(args.preset)
+    row('2. gait_eval in-process real-time factor', f'{rtf_inproc:.1f}', '>= 10')
+    with tempfile.TemporaryDirectory() as tmp:
+        cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset)
+        timing = bag_timing(Path(tmp) / 'sync' / 'bag')
+        row('3. graph sync RTF at 1 ms (start-up excluded)', f"{timing['rtf']:.2f}", '>= 1.5')
+        row('   closed-loop ticks/s', f"{timing['ticks_per_s']:,.0f}", '>= 1500')
+        for hop in ('sim_to_cpg', 'cpg_to_controller', 'controller_to_sim'):
+            p50, p99 = timing[hop]
+            row(f'   latency {hop.replace("_", " ")} p50 / p99 [us]', f'{p50:.0f} / {p99:.0f}')
+        for name, percent in sorted(cpu.items()):
+            row(f'   CPU {name} [%]', f'{percent:.0f}')
+        run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime')
+        rt = bag_timing(Path(tmp) / 'rt' / 'bag')
+        row(f'4. realtime {args.realtime_seconds:g} s: loop rate [ticks/s]',
+            f"{rt['ticks_per_s']:,.0f}", '1000')
+        row('   control periods with a late command [%]', f"{100 * rt['late_fraction']:.2f}",
+            '< 1')
+        per_min, workers = search_throughput(args.preset, args.search_seconds)
+        row(f'5. search: 10 s rollouts per minute ({workers} workers)', f'{per_min:.0f}',
+            '>= 100')
+        row('6. graph RTF / in-process RTF', f"{timing['rtf'] / rtf_inproc:.3f}")
+        for period in (0.0005, 0.001, 0.002, 0.005):
+            path = preset_with_period(args.preset, period, tmp)
+            run_walk(Path(tmp) / f'p{period}', args.period_seconds, path)
+            t = bag_timing(Path(tmp) / f'p{period}' / 'bag', skip_s=0.5)
+            row(f'   graph RTF at {period * 1e3:g} ms control', f"{t['rtf']:.2f}")
+    print('\n| measurement | value | target |\n|---|---|---|')
+    for what, value, target in rows:
+        print(f'| {what.strip()} | {value} | {target} |')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""Walking envelope: the long gait_eval runs behind the walking targets, as one table.
+
+    source scripts/env.sh
+    python bench/walking_envelope.py [--preset default | --params FILE.yaml] [--jobs N]
+                                     [--quick] [--json OUT.json]
+
+Runs, on the preset (default: the 'default' preset that gait_eval and the nodes use):
+
+- level ground, 60 s: targets no fall, stride_cv < 0.05, mean speed >= 0.10 m/s;
+- slope_down_up at 10 deg (downhill part 1 m and 2 m), 60 s: no fall, and the CPG
+  frequency on the upslope below the downslope one (thesis Fig. 5.17/5.18);
+- plain slopes of +5, -5, +10, -10 deg, 30 s;
+- uneven ground of 2, 3 and 5 mm roughness at seeds 0-4, 30 s;
+- pushes forward, backward, left and right of 0.2-1.0 N s at four times spread over a
+  stride (10.00, 10.13, 10.27, 10.40 s), 20 s runs;
+- the thesis preset (Table 5.2/5.3 verbatim) on level ground, 30 s.
+
+Each run is exactly one gait_eval invocation (the command is printed with it), here composed
+in process (gait_tools.harness) and spread over --jobs processes. Not a unit test: about
+20 minutes of CPU (--quick: a smaller set for a first look).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import multiprocessing
+import os
+import sys
+import time
+import warnings
+
+from biped_sim.terrain import TerrainSpec
+from cpg_generator.conditions import OscillationConditionWarning
+from gait_tools.harness import ClosedLoop, Push, load_preset
+
+PUSH_TIMES_S = (10.0, 10.13, 10.27, 10.4)
+PUSH_IMPULSES_NS = (0.2, 0.4, 0.6, 0.8, 1.0)
+PUSH_DIRECTIONS = ('forward', 'backward', 'left', 'right')
+ROUGHNESS_M = (0.002, 0.003, 0.005)
+SEEDS = (0, 1, 2, 3, 4)
+
+
+@dataclasses.dataclass(frozen=True)
+class Case:
+    """One gait_eval run."""
+
+    group: str
+    label: str
+    preset: str
+    duration_s: float
+    kind: str = 'level'
+    slope_deg: float = 0.0
+    transition_m: float = 1.0
+    roughness_m: float = 0.0
+    seed: int = 0
+    push: tuple | None = None  # (time s, impulse N s, direction)
+
+    def terrain(self) -> TerrainSpec:
+        return TerrainSpec(self.kind, slope_deg=self.slope_deg, transition_m=self.transition_m,
+                           roughness_m=self.roughness_m, seed=self.seed)
+
+    def command(self) -> str:
+        """The gait_eval command line of this run."""
+        source = (f'--params {self.preset}' if self.preset.endswith(('.yaml', '.yml'))
+                  else f'--preset {self.preset}')
+        parts = ['scripts/run gait_tools gait_eval', source, f'--terrain {self.kind}']
+        if self.kind in ('slope', 'slope_down_up'):
+            parts.append(f'--slope-deg {self.slope_deg:g}')
+        if self.kind == 'slope_down_up':
+            parts.append(f'--transition-m {self.transition_m:g}')
+        if self.kind == 'uneven':
+            parts.append(f'--roughness {self.roughness_m:g} --seed {self.seed}')
+        parts.append(f'--duration {self.duration_s:g}')
+        if self.push:
+            parts.append(f'--push-time {self.push[0]:g} --push-impulse {self.push[1]:g} '
+                         f'--push-direction {self.push[2]}')
+        return ' '.join(parts) + ' --json'
+
+
+def build_cases(preset: str, quick: bool) -> list[Case]:
+    """The runs of the envelope."""
+    level_s, slope_s, push_s = (20.0, 15.0, 15.0) if quick else (60.0, 30.0, 20.0)
+    cases = [Case('level', 'level', preset, level_s)]
+    for transition in ((1.0,) if quick else (1.0, 2.0)):
+        cases.append(Case('slope_down_up', f'10 deg, down {transition:g} m', preset, level_s,
+                          'slope_down_up', 10.0, transition))
+    for slope in (5.0, -5.0, 10.0, -10.0):
+        cases.append(Case('slope', f'{slope:+g} deg', preset, slope_s, 'slope', slope))
+    for roughness in ROUGHNESS_M:
+        for seed in (SEEDS[:2] if quick else SEEDS):
+            cases.append(Case('uneven', f'{roughness * 1000:g} mm seed {seed}', preset, slope_s,
+                              'uneven', roughness_m=roughness, seed=seed))
+    times = PUSH_TIMES_S[:2] if quick else PUSH_TIMES_S
+    for direction in PUSH_DIRECTIONS:
+        for impulse in PUSH_IMPULSES_NS:
+            for push_time in times:
+                cases.append(Case('push', f'{direction} {impulse:g} N s at {push_time:g} s',
+                                  preset, push_s, push=(push_time, impulse, direction)))
+    cases.append(Case('thesis', 'thesis preset, level', 'thesis', 30.0))
+    return cases
+
+
+def run_case(case: Case) -> dict:
+    """One run: the gait_eval summary plus the case."""
+    warnings.simplefilter('ignore', OscillationConditionWarning)
+    loop = ClosedLoop(load_preset(case.preset), case.terrain())
+    push = None if case.push is None else Push(*case.push)
+    result = loop.run(case.duration_s, push=push)
+    result['case'] = dataclasses.asdict(case)
+    result['command'] = case.command()
+    return result
+
+
+def _f(value, digits=3):
+    return 'n/a' if value is None else f'{value:.{digits}f}'
+
+
+def _row(r: dict) -> str:
+    fell = f"fell at {r['fall_time_s']:.2f} s" if r['fell'] else 'no fall'
+    return (f"| {r['case']['label']} | {fell} | {r['distance_m']:+.2f} | "
+            f"{r['mean_speed_mps']:+.3f} | {_f(r['stride_cv'])} | "
+            f"{_f(r['cpg_frequency_hz'], 2)} | {_f(r['step_frequency_hz'], 2)} |")
+
+
+HEADER = ('| run | result | distance [m] | speed [m/s] | stride_cv | CPG [Hz] | steps [Hz] |\n'
+          '|---|---|---|---|---|---|---|')
+
+
+def report(results: list[dict]) -> str:
+    """Markdown tables of the envelope."""
+    by_group: dict[str, list[dict]] = {}
+    for r in results:
+        by_group.setdefault(r['case']['group'], []).append(r)
+    out = []
+    level = by_group.get('level', [])
+    if level:
+        r = level[0]
+        ok = (not r['fell'] and r['stride_cv'] is not None and r['stride_cv'] < 0.05
+              and r['mean_speed_mps'] >= 0.10)
+        out += [f"## Level ground ({r['case']['duration_s']:g} s)", HEADER, _row(r),
+                f"targets (no fall, stride_cv < 0.05, speed >= 0.10 m/s): "
+                f"{'met' if ok else 'NOT met'}", '']
+    sdu = by_group.get('slope_down_up', [])
+    if sdu:
+        out += ['## slope_down_up (10 deg down, then 10 deg up)', HEADER]
+        out += [_row(r) for r in sdu]
+        out.append('')
+        for r in sdu:
+            segments = {s['name']: s for s in r['segments'] or []}
+            down, up = segments.get('down', {}), segments.get('up', {})
+            f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
+            lower = (f_down is not None and f_up is not None and f_up > 0 and f_up < f_down)
+            out.append(f"- {r['case']['label']}: down CPG {_f(f_down, 3)} Hz at "
+                       f"{_f(down.get('mean_speed_mps'))} m/s ({_f(down.get('duration_s'), 1)} s)"
+                       f", up CPG {_f(f_up, 3)} Hz at {_f(up.get('mean_speed_mps'))} m/s "
+                       f"({_f(up.get('duration_s'), 1)} s); upslope frequency lower: "
+                       f"{'yes' if lower else 'no'}; fell: {'yes' if r['fell'] else 'no'}")
+        out.append('')
+    for group, title in (('slope', 'Plain slopes'), ('uneven', 'Uneven ground'),
+                         ('thesis', 'Thesis preset (Table 5.2/5.3 verbatim)')):
+        rows = by_group.get(group, [])
+        if rows:
+            survived = sum(not r['fell'] for r in rows)
+            out += [f'## {title}: {survived}/{len(rows)} without a fall', HEADER]
+            out += [_row(r) for r in rows]
+            out.append('')
+    pushes = by_group.get('push', [])
+    if pushes:
+        out += ['## Pushes: runs without a fall / runs, per direction and impulse',
+                '| direction | ' + ' | '.join(f'{i:g} N s' for i in PUSH_IMPULSES_NS) + ' |',
+                '|---|' + '---|' * len(PUSH_IMPULSES_NS)]
+        for direction in PUSH_DIRECTIONS:
+            cells = []
+            for impulse in PUSH_IMPULSES_NS:
+                runs = [r for r in pushes if r['case']['push'][2] == direction
+                        and r['case']['push'][1] == impulse]
+                cells.append(f"{sum(not r['fell'] for r in runs)}/{len(runs)}" if runs else '-')
+            out.append(f'| {direction} | ' + ' | '.join(cells) + ' |')
+        out += ['', 'push times: ' + ', '.join(sorted({f"{r['case']['push'][0]:g} s"
+                                                     for r in pushes})), '']
+        out += ['<details><summary>every push run</summary>', '', HEADER]
+        out += [_row(r) for r in pushes]
+        out += ['', '</details>', '']
+    out.append('Commands (one gait_eval run per row):')
+    out += [f"    {r['command']}" for r in results]
+    return '\n'.join(out)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument('--preset', default='default', help='preset name (default)')
+    group.add_argument('--params', default=None, help='a preset file')
+    parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
+    parser.add_argument('--quick', action='store_true', help='a smaller, shorter set')
+    parser.add_argument('--json', default=None, help='also write every result here')
+    args = parser.parse_args(argv)
+    preset = args.params or args.preset
+    load_preset(preset)  # fail early on a bad name
+    cases = build_cases(preset, args.quick)
+    start = time.time()
+    results = []
+    with multiprocessing.get_context('spawn').Pool(max(1, args.jobs)) as pool:
+        for k, result in enumerate(pool.imap_unordered(run_case, cases), 1):
+            results.append(result)
+            print(f"\r[{k}/{len(cases)}] {time.time() - start:5.0f} s  "
+                  f"{result['case']['group']}: {result['case']['label']:<28}", end='',
+                  file=sys.stderr, flush=True)
+    print('', file=sys.stderr)
+    order = {case: k for k, case in enumerate(cases)}
+    results.sort(key=lambda r: order[Case(**{**r['case'], 'push': tuple(r['case']['push'])
+                                              if r['case']['push'] else None})])
+    print(f'# Walking envelope of preset {preset!r} ({len(cases)} runs, '
+          f'{time.time() - start:.0f} s wall on {args.jobs} processes)\n')
+    print(report(results))
+    if args.json:
+        with open(args.json, 'w', encoding='utf-8') as stream:
+            json.dump(results, stream, indent=1)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
