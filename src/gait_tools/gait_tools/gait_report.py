@@ -69,7 +69,7 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
     monitor.reset(trunk_x[0], int(t_ns[0]))
     for k in range(1, t.size):
         monitor.update(int(t_ns[k]), lf[k], rf[k], trunk_x[k])
-    touchdowns = [(tn * 1e-9, foot) for tn, foot in monitor.touchdowns]
+    touchdowns = [(tn / 1e9, foot) for tn, foot in monitor.touchdowns]
     wall = s.joints_wall[ticks][keep]
     boundaries = segment_boundaries(terrain)
     summary = metrics.summary(

@@ -158,7 +158,7 @@ class ClosedLoop:
             pitch_rate = trunk_pitch_rate_from_gyro(x, y, z, w, *gyro.tolist())
             torques = controller.compute(positions, velocities, targets, pitch, pitch_rate,
                                          left[2], right[2])
-            times[n] = t_ns * 1e-9
+            times[n] = t_ns / 1e9
             trunk_x[n] = sim.trunk_position[0]
             hip_target[n] = targets[0]
             if trace is not None:
@@ -173,21 +173,21 @@ class ClosedLoop:
             try:
                 sim.step(torques)
             except SimulationDiverged:
-                fell, fall_time = True, sim.time_ns * 1e-9
+                fell, fall_time = True, sim.time_ns / 1e9
                 break
             down, reason = sim.fall_status()
             monitor.update(sim.time_ns, left[2], right[2], sim.trunk_position[0], down, reason)
             if down:
                 # the graph still answers the state of the fall tick; so does the harness
-                fell, fall_time = True, sim.time_ns * 1e-9
-            if progress is not None and sim.time_ns * 1e-9 >= next_progress:
+                fell, fall_time = True, sim.time_ns / 1e9
+            if progress is not None and sim.time_ns / 1e9 >= next_progress:
                 next_progress += 1.0
-                progress({'sim_time_s': sim.time_ns * 1e-9, 'distance_m': monitor.distance,
+                progress({'sim_time_s': sim.time_ns / 1e9, 'distance_m': monitor.distance,
                           'speed_mps': monitor.speed, 'steps': len(monitor.touchdowns)})
         wall = time.perf_counter() - wall_start
         used = n + 1
         times, trunk_x, hip_target = times[:used], trunk_x[:used], hip_target[:used]
-        touchdowns = [(t * 1e-9, foot) for t, foot in monitor.touchdowns]
+        touchdowns = [(t / 1e9, foot) for t, foot in monitor.touchdowns]
         boundaries = segment_boundaries(self.terrain)
         result = metrics.summary(
             fell=fell, fall_time_s=fall_time, sim_time_s=float(times[-1]),
