@@ -11,9 +11,9 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
 - slope_down_up at 10 deg (downhill part 1 m and 2 m), 60 s: no fall, and the CPG
   frequency on the upslope below the downslope one (thesis Fig. 5.17/5.18);
 - plain slopes of +5, -5, +10, -10 deg, 30 s;
-- uneven ground of 2, 3 and 5 mm roughness at seeds 0-4, 30 s;
+- uneven ground of 2, 3 and 5 mm roughness at seeds 0, 3, 4, 5, 6 (not the search's 1, 2), 30 s;
 - pushes forward, backward, left and right of 0.2-1.0 N s at four times spread over a
-  stride (10.00, 10.13, 10.27, 10.40 s), 20 s runs;
+  stride (10.00, 10.13, 10.27, 10.40 s; the search pushed at 5.0 and 6.3 s), 20 s runs;
 - the thesis preset (Table 5.2/5.3 verbatim) on level ground, 30 s.
 
 Each run is exactly one gait_eval invocation (the command is printed with it), here composed
@@ -39,7 +39,8 @@ PUSH_TIMES_S = (10.0, 10.13, 10.27, 10.4)
 PUSH_IMPULSES_NS = (0.2, 0.4, 0.6, 0.8, 1.0)
 PUSH_DIRECTIONS = ('forward', 'backward', 'left', 'right')
 ROUGHNESS_M = (0.002, 0.003, 0.005)
-SEEDS = (0, 1, 2, 3, 4)
+SEEDS = (0, 3, 4, 5, 6)
+"""Height-field seeds; 1 and 2 are left out because the search's rollouts use them."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,6 +57,7 @@ class Case:
     roughness_m: float = 0.0
     seed: int = 0
     push: tuple | None = None  # (time s, impulse N s, direction)
+    cpg_overrides: tuple = ()  # ((name, value), ...) applied to the preset's cpg_node
 
     def terrain(self) -> TerrainSpec:
         return TerrainSpec(self.kind, slope_deg=self.slope_deg, transition_m=self.transition_m,
@@ -76,7 +78,11 @@ class Case:
         if self.push:
             parts.append(f'--push-time {self.push[0]:g} --push-impulse {self.push[1]:g} '
                          f'--push-direction {self.push[2]}')
-        return ' '.join(parts) + ' --json'
+        command = ' '.join(parts) + ' --json'
+        if self.cpg_overrides:
+            changed = ', '.join(f'{k}: {v}' for k, v in self.cpg_overrides)
+            command += f'   # with cpg_node {changed} (a copy of the preset file)'
+        return command
 
 
 def build_cases(preset: str, quick: bool) -> list[Case]:
@@ -99,13 +105,19 @@ def build_cases(preset: str, quick: bool) -> list[Case]:
                 cases.append(Case('push', f'{direction} {impulse:g} N s at {push_time:g} s',
                                   preset, push_s, push=(push_time, impulse, direction)))
     cases.append(Case('thesis', 'thesis preset, level', 'thesis', 30.0))
+    cases.append(Case('thesis', 'thesis preset, slope_down_up 10 deg', 'thesis', 30.0,
+                      'slope_down_up', 10.0, 1.0))
+    cases.append(Case('thesis', 'thesis, eq. 5.2 literal (v driven by u), level', 'thesis', 30.0,
+                      cpg_overrides=(('adaptation_source', 'membrane'),)))
     return cases
 
 
 def run_case(case: Case) -> dict:
     """One run: the gait_eval summary plus the case."""
     warnings.simplefilter('ignore', OscillationConditionWarning)
-    loop = ClosedLoop(load_preset(case.preset), case.terrain())
+    preset = load_preset(case.preset)
+    preset['cpg_node'].update(dict(case.cpg_overrides))
+    loop = ClosedLoop(preset, case.terrain())
     push = None if case.push is None else Push(*case.push)
     result = loop.run(case.duration_s, push=push)
     result['case'] = dataclasses.asdict(case)
@@ -188,6 +200,13 @@ def report(results: list[dict]) -> str:
     return '\n'.join(out)
 
 
+def _case_of(result: dict) -> Case:
+    values = dict(result['case'])
+    values['push'] = tuple(values['push']) if values['push'] else None
+    values['cpg_overrides'] = tuple(tuple(item) for item in values['cpg_overrides'])
+    return Case(**values)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     group = parser.add_mutually_exclusive_group()
@@ -210,8 +229,7 @@ def main(argv=None) -> int:
                   file=sys.stderr, flush=True)
     print('', file=sys.stderr)
     order = {case: k for k, case in enumerate(cases)}
-    results.sort(key=lambda r: order[Case(**{**r['case'], 'push': tuple(r['case']['push'])
-                                              if r['case']['push'] else None})])
+    results.sort(key=lambda r: order[_case_of(r)])
     print(f'# Walking envelope of preset {preset!r} ({len(cases)} runs, '
           f'{time.time() - start:.0f} s wall on {args.jobs} processes)\n')
     print(report(results))

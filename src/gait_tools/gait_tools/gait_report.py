@@ -118,7 +118,8 @@ def fig_neural(s: WalkSeries, t_end, path):
             ax.plot(s.cpg_t[keep], s.cpg_y_extensor[keep, i], label='extensor y_e', lw=1)
             ax.plot(s.cpg_t[keep], s.cpg_y_flexor[keep, i], label='flexor y_f', lw=1)
         tk = s.targets_t <= t_end + 1e-12
-        ax.plot(s.targets_t[tk], s.targets[tk, i], 'k', label='joint target, gain (y_e - y_f) + offset [rad]', lw=1)
+        ax.plot(s.targets_t[tk], s.targets[tk, i], 'k', lw=1,
+                label='joint target, gain (y_e - y_f) + offset [rad]')
         ax.set_title(f'oscillator {CPG_JOINT_NAMES[i]}', fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(loc='upper right', fontsize=7)
