@@ -2,8 +2,9 @@
 
 A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
 of tick t, all stamped t (sim time), in this order: /clock, /imu, /left_foot/wrench,
-/right_foot/wrench, /ground_truth/odom, /gait/status and, last, /joint_states. It applies the torques
-of /effort_controller/commands (Float64MultiArray in the order of the `joints` parameter).
+/right_foot/wrench, /ground_truth/odom, /gait/status and, last, /joint_states. It applies
+the torques of /effort_controller/commands (Float64MultiArray in the order of the `joints`
+parameter).
 
 Modes (parameter `mode`):
 - sync (default): publish tick t, wait for the command that answers it, step, publish

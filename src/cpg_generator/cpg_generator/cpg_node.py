@@ -14,7 +14,8 @@ used.
 
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
 the tonic input, the feedback gains, the standing angles and the output gains and offsets
-can be changed while running (`ros2 param set`), the others need a restart (use a preset: --ros-args --params-file <preset>.yaml).
+can be changed while running (`ros2 param set`), the others need a restart (use a preset:
+--ros-args --params-file <preset>.yaml).
 """
 from __future__ import annotations
 

@@ -9,8 +9,8 @@ definitions of gait_eval's JSON (gait_tools.metrics): the series are truncated a
 fallen status, as gait_eval stops at a fall, and touchdowns are counted with the same
 biped_sim GaitMonitor from the recorded foot forces. The bag does not carry the terrain:
 the terrain options name the segments of slope_down_up and set the ground drawn under the
-stick diagram (an uneven ground is drawn flat: its height field is not recorded). The figures follow the
-thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
+stick diagram (an uneven ground is drawn flat: its height field is not recorded). The figures
+follow the thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
 phase portraits (5.16), body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
 """
 from __future__ import annotations
