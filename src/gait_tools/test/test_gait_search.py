@@ -1,0 +1,142 @@
+"""gait_search: the search runs end to end on a tiny budget, resumes, and writes a preset."""
+
+import json
+import math
+import warnings
+
+import pytest
+import yaml
+
+from biped_sim.terrain import TerrainSpec
+from cpg_generator.analysis import frequency_hz, run_isolated
+from cpg_generator.conditions import OscillationConditionWarning
+from cpg_generator.factory import create_cpg
+from gait_tools import gait_eval, gait_search
+from gait_tools.gait_search import (FALL_SCORE, SEARCH_SPACE, NotOscillating, apply_overrides,
+                                    cpg_from_search_point, preset_overrides, preset_text,
+                                    rollout_score)
+from gait_tools.harness import ClosedLoop, load_preset
+
+# A point in the middle of every range (a CPG that oscillates).
+MIDDLE = {p.name: (math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high))
+          for p in SEARCH_SPACE}
+TINY = ['--trials', '3', '--jobs', '1', '--duration', '1.0', '--scenarios', 'level,uneven_s1',
+        '--startup-trials', '2', '--seed', '3', '--quiet']
+
+
+def _optuna():
+    optuna = pytest.importorskip('optuna')
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    return optuna
+
+
+def _result(fell, distance, duration, cv=None, fall_time=None):
+    return {'fell': fell, 'fall_time_s': fall_time, 'distance_m': distance,
+            'mean_speed_mps': distance / (fall_time or duration), 'stride_cv': cv}
+
+
+def test_rollout_score_ranks_falls_below_any_run_without_one():
+    best_fall = rollout_score(_result(True, 5.0, 10.0, 0.01, fall_time=9.99), 10.0)
+    standing = rollout_score(_result(False, 0.0, 10.0), 10.0)
+    walking = rollout_score(_result(False, 1.0, 10.0, cv=0.5), 10.0)
+    steady = rollout_score(_result(False, 1.0, 10.0, cv=0.02), 10.0)
+    early_fall = rollout_score(_result(True, 0.0, 10.0, fall_time=0.5), 10.0)
+    assert FALL_SCORE <= early_fall < best_fall < standing < walking < steady
+    # stepping in place earns no steadiness
+    assert rollout_score(_result(False, 0.0, 10.0, cv=0.0), 10.0) == standing
+
+
+def test_search_point_sets_the_isolated_frequency_and_amplitudes():
+    """tau and the output gains come from a probe; the scaled CPG has the asked rhythm."""
+    point = dict(MIDDLE, cpg_frequency_hz=1.7, hip_amplitude_rad=0.3, knee_amplitude_rad=-0.2)
+    cpg_values, probe = cpg_from_search_point(point)
+    assert probe['frequency_hz'] > 0
+    tau, tau_a = cpg_values['tau_membrane'], cpg_values['tau_adaptation']
+    assert tau_a == pytest.approx(point['adaptation_time_ratio'] * tau)
+    # the oscillation condition (eq. 4.21) and Matsuoka's upper bound hold by construction
+    assert 1 + tau / tau_a < cpg_values['w_extensor_flexor'] < 1 + cpg_values['adaptation_gain']
+    assert cpg_values['output_gain_knee'] < 0  # negative knee amplitude flips the phase
+    alone = {k: (0.0 if k.startswith('feedback_') else v) for k, v in cpg_values.items()}
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', OscillationConditionWarning)
+        _, targets = run_isolated(create_cpg(alone), 12.0, 0.001)
+    tail = targets[6000:]
+    assert frequency_hz(tail[:, 0], 0.001) == pytest.approx(1.7, rel=0.02)
+    assert 0.5 * (tail[:, 0].max() - tail[:, 0].min()) == pytest.approx(0.3, rel=0.03)
+    assert 0.5 * (tail[:, 1].max() - tail[:, 1].min()) == pytest.approx(0.2, rel=0.03)
+
+
+def test_a_settling_network_is_rejected():
+    # strong hip/knee coupling on top of w_ef near its upper bound: the network settles
+    point = dict(MIDDLE, adaptation_gain=1.5, w_extensor_flexor_fraction=0.6, w_hip_knee=2.5)
+    with pytest.raises(NotOscillating):
+        cpg_from_search_point(point)
+
+
+def test_preset_text_reads_back_and_keeps_the_base():
+    base = load_preset('thesis')
+    text = preset_text(base, MIDDLE, ['test header'])
+    assert text.startswith('# test header')
+    document = yaml.safe_load(text)
+    expected = apply_overrides(base, preset_overrides(MIDDLE))
+    assert {n: s['ros__parameters'] for n, s in document.items()} == expected
+    # lateral gains are not searched: they stay Table 5.3
+    assert expected['posture_controller_node']['hip_roll_kp'] == 100.0
+    assert 'searched [' in text and 'derived' in text
+
+
+def test_tiny_search_writes_a_loadable_preset_and_resumes(tmp_path, capsys):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    out = tmp_path / 'found.yaml'
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'tiny',
+                                    '--out', str(out)]) == 0
+    study = optuna.load_study(study_name='tiny', storage=storage)
+    assert len(study.trials) == 3
+    text = out.read_text()
+    # how it was found: the study, its run (trials, seed) and the command
+    assert "study 'tiny'" in text and '3 trials' in text and 'seed 3,' in text
+    assert 'gait_search --trials 3' in text
+    preset = load_preset(str(out))
+    best = study.best_trial
+    assert preset['cpg_node']['tau_membrane'] == \
+        preset_overrides(best.params)['cpg_node']['tau_membrane']
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', OscillationConditionWarning)
+        result = ClosedLoop(preset, TerrainSpec()).run(0.3)
+    assert result['sim_time_s'] > 0
+    capsys.readouterr()
+    assert gait_eval.main(['--params', str(out), '--duration', '0.3', '--json']) == 0
+    assert json.loads(capsys.readouterr().out)['sim_time_s'] > 0
+
+    # same storage and study: resumed, two more trials
+    assert gait_search.main(TINY[:1] + ['2'] + TINY[2:] + ['--storage', storage,
+                                                           '--study', 'tiny']) == 0
+    assert len(optuna.load_study(study_name='tiny', storage=storage).trials) == 5
+
+
+def test_resuming_with_other_settings_is_refused(tmp_path):
+    _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    args = ['--trials', '0', '--storage', storage, '--study', 's', '--quiet']
+    assert gait_search.main(args + ['--duration', '1']) == 0
+    assert gait_search.main(args + ['--duration', '2']) == 2
+    assert gait_search.main(args + ['--scenarios', 'level']) == 2
+    assert gait_search.main(args) == 0  # unspecified: the study's own settings
+
+
+def test_two_workers_share_one_study(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    args = TINY[2:] + ['--trials', '2', '--storage', storage, '--study', 'par']
+    args[args.index('--jobs') + 1] = '2'
+    assert gait_search.main(args) == 0
+    trials = optuna.load_study(study_name='par', storage=storage).trials
+    assert len(trials) == 2 and all(t.value is not None for t in trials)
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(SystemExit):
+        gait_search.main(['--scenarios', 'level,moon'])
+    with pytest.raises(SystemExit):
+        gait_search.main(['--jobs', '0'])
