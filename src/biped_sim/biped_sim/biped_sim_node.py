@@ -94,7 +94,8 @@ PARAMETER_SPECS = (
     Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
          'and re-publishing the state', 0.01, 60.0),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
-         'start stepping once each of these has a publisher and a subscriber'),
+         'start stepping once each of these has a publisher and a subscriber '
+         '(/topic:N: N subscribers)'),
     Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
          'lower than this above the ground', 0.0, 0.3),
     Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
@@ -170,6 +171,13 @@ class BipedSimNode(Node):
         self.progress_ns = int(round(p['progress_period'] * 1e9))
         self._next_progress_ns = self.progress_ns
 
+        self._wait_for = []
+        for entry in p['wait_for_topics']:
+            topic, _, count = str(entry).partition(':')
+            if not topic.startswith('/') or (count and not count.isdigit()):
+                raise spec_params.ParameterError(
+                    f'wait_for_topics entry {entry!r}: expected /topic or /topic:N')
+            self._wait_for.append((topic, int(count or 1)))
         self.monitor = GaitMonitor()
         self._time_offset_ns = 0   # sim time keeps counting up across resets
         self._torques = np.zeros(len(JOINT_NAMES))
@@ -352,8 +360,8 @@ class BipedSimNode(Node):
         if self.done or self._paused:
             return
         if not self._started:
-            if all(self.count_publishers(t) > 0 and self.count_subscribers(t) > 0
-                   for t in self.p['wait_for_topics']):
+            if all(self.count_publishers(topic) > 0 and self.count_subscribers(topic) >= count
+                   for topic, count in self._wait_for):
                 self._started = True
                 self._wall_start = time.monotonic()
                 self._rtf_wall, self._rtf_sim = self._wall_start, self.now_ns

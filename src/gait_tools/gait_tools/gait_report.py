@@ -44,11 +44,13 @@ def _unique_ticks(t: np.ndarray) -> np.ndarray:
 
 
 def _at(t_source: np.ndarray, values: np.ndarray, t_wanted: np.ndarray) -> np.ndarray:
-    """Rows of `values` whose stamp equals each wanted stamp (exact sim-time match)."""
+    """Rows of `values` at each wanted stamp: the message of that stamp, or for a stamp the
+    bag lacks (a message the recorder missed) the newest one before it (the first, if none)."""
     keys = np.round(t_source * 1e9).astype(np.int64)
-    lookup = {k: i for i, k in reversed(list(enumerate(keys)))}
-    index = [lookup[k] for k in np.round(t_wanted * 1e9).astype(np.int64)]
-    return values[index]
+    order = np.argsort(keys, kind='stable')
+    wanted = np.round(t_wanted * 1e9).astype(np.int64)
+    position = np.searchsorted(keys[order], wanted, side='right') - 1
+    return values[order[np.clip(position, 0, len(order) - 1)]]
 
 
 def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
