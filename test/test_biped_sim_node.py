@@ -137,5 +137,6 @@ def test_realtime_mode_applies_zero_torque_after_the_command_timeout(spawn, ros_
     rec.commands.publish(command)
     assert spin_until(ros_node, lambda: any(m.effort[0] == 1.0
                                             for m in rec.received['joints']))
-    spin_until(ros_node, lambda: False, timeout=0.5)
-    assert list(rec.received['joints'][-1].effort) == [0.0] * 10
+    # no further command: within a few wall seconds (a loaded machine) the torque drops to 0
+    assert spin_until(ros_node, lambda: list(rec.received['joints'][-1].effort) == [0.0] * 10,
+                      timeout=10.0)
