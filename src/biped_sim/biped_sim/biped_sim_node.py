@@ -443,7 +443,11 @@ class BipedSimNode(Node):
         now = time.monotonic()
         if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
             self._warned[key] = now
-            (self.get_logger().error if error else self.get_logger().warning)(text)
+            # rclpy refuses one call site that logs at two severities: keep two call sites.
+            if error:
+                self.get_logger().error(text)
+            else:
+                self.get_logger().warning(text)
 
     def _open_viewer(self) -> None:
         try:
