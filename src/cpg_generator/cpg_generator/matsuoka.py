@@ -32,6 +32,7 @@ from .conditions import (
     two_neuron_conditions,
     warn_if_failed,
 )
+from .exports import ReadOnlyExports
 from .integration import Rk4, float_rk4
 from .params import (
     ADAPTATION_FROM_MEMBRANE,
@@ -432,7 +433,7 @@ class MatsuokaCpg:
         self._targets = np.zeros(4)
         self._targets_view = self._targets.view()
         self._targets_view.flags.writeable = False
-        self._export_buffers = {}
+        self._export = ReadOnlyExports(4)
         self._feedback = [0.0, 0.0, 0.0, 0.0]
         self._load_coefficients()
         self.conditions = cpg_conditions(params)
@@ -504,15 +505,6 @@ class MatsuokaCpg:
         t[1] = self._gain_knee * (ye1 - yf1) + self._offset_knee
         t[2] = self._gain_hip * (ye2 - yf2) + self._offset_hip
         t[3] = self._gain_knee * (ye3 - yf3) + self._offset_knee
-
-    def _export(self, key: str, values) -> np.ndarray:
-        buffer = self._export_buffers.get(key)
-        if buffer is None:
-            buffer = self._export_buffers[key] = np.zeros(4)
-        buffer.flags.writeable = True
-        buffer[:] = values
-        buffer.flags.writeable = False
-        return buffer
 
     @property
     def u_extensor(self) -> np.ndarray:

@@ -14,6 +14,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .exports import ReadOnlyExports
 from .integration import Rk4, float_rk4
 from .matsuoka import (
     DIVERGENCE_LIMIT,
@@ -152,7 +153,7 @@ class VanDerPolCpg:
         self._targets = np.zeros(4)
         self._targets_view = self._targets.view()
         self._targets_view.flags.writeable = False
-        self._export_buffers = {}
+        self._export = ReadOnlyExports(4)
         self._feedback = [0.0, 0.0, 0.0, 0.0]
         self.conditions: dict = {}  # no analytic oscillation conditions in the thesis
         self.warning_message = None
@@ -220,15 +221,6 @@ class VanDerPolCpg:
         lkk = p.vdp_coupling_left_right_knee
         return [x1 - lhk * x2 - lhh * x3, x2 - lhk * x1 - lkk * x4,
                 x3 - lhh * x1 - lhk * x4, x4 - lkk * x2 - lhk * x3]
-
-    def _export(self, key: str, values) -> np.ndarray:
-        buffer = self._export_buffers.get(key)
-        if buffer is None:
-            buffer = self._export_buffers[key] = np.zeros(4)
-        buffer.flags.writeable = True
-        buffer[:] = values
-        buffer.flags.writeable = False
-        return buffer
 
     @property
     def u_extensor(self) -> np.ndarray:
