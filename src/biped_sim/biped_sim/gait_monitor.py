@@ -11,10 +11,15 @@ STANCE_NONE, STANCE_LEFT, STANCE_RIGHT, STANCE_DOUBLE = 0, 1, 2, 3
 # weighs 27.5 N); the gap keeps contact chatter from counting as steps.
 TOUCHDOWN_FORCE_N = 5.0
 LIFTOFF_FORCE_N = 2.0
+# A foot must have been unloaded this long for its next loading to count as a touchdown:
+# shorter lifts are the foot bouncing on landing or rocking at push-off (measured: 2-10 ms on
+# this robot), while a swing lasts about half a gait cycle (~0.2 s at 2.2 Hz).
+MIN_AIRBORNE_S = 0.05
 
 
 class GaitMonitor:
-    """Counts touchdowns (a foot going from unloaded to loaded) and the trunk's travel.
+    """Counts touchdowns (a foot going from unloaded to loaded after at least
+    `min_airborne_s` in the air) and the trunk's travel.
 
     `distance` is the trunk's displacement along the walking direction (world +x) since
     `reset`, `speed` the mean forward speed distance / elapsed time. `touchdowns` lists
@@ -22,12 +27,16 @@ class GaitMonitor:
     """
 
     def __init__(self, touchdown_force_n: float = TOUCHDOWN_FORCE_N,
-                 liftoff_force_n: float = LIFTOFF_FORCE_N) -> None:
+                 liftoff_force_n: float = LIFTOFF_FORCE_N,
+                 min_airborne_s: float = MIN_AIRBORNE_S) -> None:
         if not 0.0 <= liftoff_force_n <= touchdown_force_n:
             raise ValueError(f'need 0 <= liftoff_force_n={liftoff_force_n} <= '
                              f'touchdown_force_n={touchdown_force_n} (N)')
+        if not 0.0 <= min_airborne_s <= 1.0:
+            raise ValueError(f'min_airborne_s={min_airborne_s} out of range [0, 1] (s)')
         self.touchdown_force_n = float(touchdown_force_n)
         self.liftoff_force_n = float(liftoff_force_n)
+        self._min_airborne_ns = int(round(min_airborne_s * 1e9))
         self.reset(0.0, 0)
 
     def reset(self, trunk_x: float, time_ns: int, left_loaded: bool = True,
@@ -36,6 +45,8 @@ class GaitMonitor:
         self._x0 = float(trunk_x)
         self._t0 = int(time_ns)
         self._loaded = [bool(left_loaded), bool(right_loaded)]
+        # A foot unloaded at reset counts its first loading as a touchdown.
+        self._liftoff_ns = [self._t0 - self._min_airborne_ns] * 2
         self.touchdowns: list[tuple[int, int]] = []
         self.distance = 0.0
         self.speed = 0.0
@@ -55,9 +66,11 @@ class GaitMonitor:
             if self._loaded[foot]:
                 if force < self.liftoff_force_n:
                     self._loaded[foot] = False
+                    self._liftoff_ns[foot] = int(time_ns)
             elif force > self.touchdown_force_n:
                 self._loaded[foot] = True
-                self.touchdowns.append((int(time_ns), foot))
+                if int(time_ns) - self._liftoff_ns[foot] >= self._min_airborne_ns:
+                    self.touchdowns.append((int(time_ns), foot))
         self.distance = float(trunk_x) - self._x0
         elapsed = (int(time_ns) - self._t0) * 1e-9
         self.speed = self.distance / elapsed if elapsed > 0 else 0.0
