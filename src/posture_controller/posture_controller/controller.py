@@ -19,8 +19,8 @@ from .joints import (
     R_ANKLE_PITCH, R_ANKLE_ROLL, R_HIP_PITCH, R_HIP_ROLL, R_KNEE,
 )
 from .laws import (
-    DOUBLE_SUPPORT_TRUNK_SHARE, ankle_joint_torque, ankle_trunk_torque, hip_pitch_torque,
-    knee_torque, lateral_pd_torque, saturate,
+    DOUBLE_SUPPORT_TRUNK_SHARE, ankle_joint_torque, ankle_trunk_torque, clamp, foot_pitch,
+    hip_pitch_torque, knee_torque, lateral_pd_torque, saturate,
 )
 from .parameters import SPECS_BY_NAME, PostureControllerParams
 from .stance import StanceDetector
@@ -31,6 +31,66 @@ _N_TARGETS = len(CPG_JOINT_NAMES)
 _LEFT_FORCE_FAULT = 'left_normal_force is not finite; left stance state held'
 _RIGHT_FORCE_FAULT = 'right_normal_force is not finite; right stance state held'
 _BOTH_FORCES_FAULT = _LEFT_FORCE_FAULT + '; ' + _RIGHT_FORCE_FAULT
+
+
+GROUND_PITCH_LIMIT: float = 0.5
+"""Bound of the ground-pitch estimate (rad, about 29 deg: the simulator's steepest slope is
+30 deg). A foot tipped further than this is not standing on ground of that slope."""
+
+GROUND_PITCH_MIN_PHASE_STEPS: int = 50
+"""Single-support phases shorter than this many control steps (50 ms at the 1 kHz control
+rate) do not update the ground-pitch estimate: they are a foot bouncing at touch-down, not
+a foot standing on the ground (measured: such phases last 2-10 steps)."""
+
+
+class GroundPitchEstimate:
+    """The ground's pitch under the feet, learnt one step at a time from the stance foot.
+
+    During single support the stance foot is held by the ground, so its world pitch
+    (trunk pitch plus the leg's joint angles, :func:`posture_controller.laws.foot_pitch`)
+    is the ground's slope along the walking direction, give or take the rocking on heel and
+    toe. :meth:`update` averages it over each single-support phase; when the phase ends
+    (the other foot lands, or the foot lifts) the estimate moves ``adaptation`` of the way
+    to that mean, and is clamped to +-``GROUND_PITCH_LIMIT``. Needs only what a real robot
+    measures (IMU pitch, joint encoders, foot force sensors); no terrain map. Per step, not
+    per second, so the rate of the control loop does not matter.
+    """
+
+    def __init__(self, adaptation: float = 0.0) -> None:
+        self.adaptation = adaptation
+        self.value = 0.0
+        """Current estimate (rad, > 0 toe down: the ground falls in the walking direction)."""
+        self._leg = 0  # stance leg of the open phase: -1 left, +1 right, 0 none
+        self._sum = 0.0
+        self._count = 0
+
+    def reset(self) -> None:
+        """Back to level ground, no phase open."""
+        self.value = 0.0
+        self._leg = 0
+        self._sum = 0.0
+        self._count = 0
+
+    def update(self, left_stance: bool, right_stance: bool,
+               left_pitch: float, right_pitch: float) -> float:
+        """One control step: the stance states and both feet's world pitch (rad)."""
+        leg = 0
+        if left_stance != right_stance:
+            leg = -1 if left_stance else 1
+        if leg != self._leg:
+            if self._count >= GROUND_PITCH_MIN_PHASE_STEPS:
+                mean = self._sum / self._count
+                self.value = clamp(self.value + self.adaptation * (mean - self.value),
+                                   -GROUND_PITCH_LIMIT, GROUND_PITCH_LIMIT)
+            self._leg = leg
+            self._sum = 0.0
+            self._count = 0
+        if leg:
+            pitch = left_pitch if leg < 0 else right_pitch
+            if math.isfinite(pitch):
+                self._sum += pitch
+                self._count += 1
+        return self.value
 
 
 def _as_float_list(values: Any, length: int, name: str) -> list[float]:
@@ -73,6 +133,9 @@ class PostureController:
         instead of doubling the trunk loop gain for part of the gait.
       * neither foot in stance (lifted, falling, before the first contact): both ankles
         use the swing law.
+      * with ``ground_pitch_adaptation`` > 0, every ankle target is offset by the
+        :class:`GroundPitchEstimate` (the sole parallel to the learnt slope instead of level;
+        not in the thesis).
     - Hip and ankle roll on both legs, always: lateral PD eq. 5.13-5.14.
     - Every torque saturated to its per-joint limit (:attr:`torque_limits`).
 
@@ -90,6 +153,7 @@ class PostureController:
                                            params.stance_threshold_off)
         self._right_stance = StanceDetector(params.stance_threshold_on,
                                             params.stance_threshold_off)
+        self._ground = GroundPitchEstimate(params.ground_pitch_adaptation)
         self._torques = np.zeros(_N_JOINTS)
         self._torque_limits: list[float] = [0.0] * _N_JOINTS
         self.last_fault: str | None = None
@@ -129,6 +193,7 @@ class PostureController:
                                          params.stance_threshold_off)
         self._right_stance.set_thresholds(params.stance_threshold_on,
                                           params.stance_threshold_off)
+        self._ground.adaptation = params.ground_pitch_adaptation
         limits = self._torque_limits
         for leg_offset in (0, 5):
             limits[leg_offset + L_HIP_ROLL] = params.hip_roll_torque_limit
@@ -154,10 +219,17 @@ class PostureController:
         """Stance state of the right foot after the last :meth:`compute`."""
         return self._right_stance.in_stance
 
+    @property
+    def ground_pitch(self) -> float:
+        """The ground-pitch estimate the ankle targets use (rad, > 0 downhill)."""
+        return self._ground.value
+
     def reset(self) -> None:
-        """Forget the stance states and the last fault (e.g. on a simulation reset)."""
+        """Forget the stance states, the ground estimate and the last fault (e.g. on a
+        simulation reset)."""
         self._left_stance.reset()
         self._right_stance.reset()
+        self._ground.reset()
         self._torques[:] = 0.0
         self.last_fault = None
         self.last_output_safe = False
@@ -249,12 +321,17 @@ class PostureController:
             right_share = 1.0 if right_stance else 0.0
         trunk_torque = ankle_trunk_torque(trunk_pitch, trunk_pitch_rate,
                                           p.ankle_trunk_kp, p.ankle_trunk_kd)
+        ground = self._ground.update(
+            left_stance, right_stance,
+            foot_pitch(trunk_pitch, q[L_HIP_PITCH], q[L_KNEE], q[L_ANKLE_PITCH]),
+            foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
         out[L_ANKLE_PITCH] = saturate(ankle_joint_torque(
             q[L_ANKLE_PITCH], dq[L_ANKLE_PITCH], trunk_pitch, q[L_HIP_PITCH], q[L_KNEE],
-            p.ankle_kp, p.ankle_kd) + left_share * trunk_torque, limit[L_ANKLE_PITCH])
+            p.ankle_kp, p.ankle_kd, ground) + left_share * trunk_torque, limit[L_ANKLE_PITCH])
         out[R_ANKLE_PITCH] = saturate(ankle_joint_torque(
             q[R_ANKLE_PITCH], dq[R_ANKLE_PITCH], trunk_pitch, q[R_HIP_PITCH], q[R_KNEE],
-            p.ankle_kp, p.ankle_kd) + right_share * trunk_torque, limit[R_ANKLE_PITCH])
+            p.ankle_kp, p.ankle_kd, ground) + right_share * trunk_torque,
+            limit[R_ANKLE_PITCH])
 
         # Lateral plane: eq. 5.13 (ankle roll) and 5.14 (hip roll), both legs always.
         out[L_HIP_ROLL] = saturate(lateral_pd_torque(

@@ -37,6 +37,15 @@ conventions. In REP 103 axes the foot's pitch in the world is
 ``theta_hat_a = -(theta_tr + theta_h + theta_k)`` (:func:`level_foot_ankle_target`). With the
 foot flat on the ground this target equals the measured ankle angle, so the joint term
 only acts when the foot rocks on an edge.
+
+On a slope (section 5.8) a level sole is the wrong target: the flat stance foot is pitched
+by the ground angle, so the joint term pushes on it all stance long, and the swing foot
+lands on its heel (downhill) or toe (uphill) edge. The thesis changes nothing on the slope.
+This implementation can offset the target by an estimate of the ground pitch
+(``ground_pitch``, same sign as a foot pitch: > 0 toe down, i.e. downhill in the walking
+direction), which :class:`posture_controller.controller.GroundPitchEstimate` learns from
+the stance foot; with the estimate at 0 (its default, and on level ground) the target is
+eq. 5.11's.
 """
 
 from __future__ import annotations
@@ -112,23 +121,33 @@ def knee_torque(target: float, angle: float, rate: float, kp: float, kd: float,
             + limit_avoidance_torque(angle, 0.0, knee_limit, limit_stiffness))
 
 
-def level_foot_ankle_target(trunk_pitch: float, hip_angle: float, knee_angle: float) -> float:
-    """Ankle angle theta_hat_a that keeps the sole level, eq. 5.11 in REP 103 axes.
+def foot_pitch(trunk_pitch: float, hip_angle: float, knee_angle: float,
+               ankle_angle: float) -> float:
+    """World pitch of a foot (rad, > 0 toe down): the sum of the trunk pitch and the leg's
+    pitch joint angles (see the module docstring)."""
+    return trunk_pitch + hip_angle + knee_angle + ankle_angle
 
-    ``-(theta_tr + theta_h + theta_k)``: the foot's world pitch is the sum of the trunk
-    pitch and the leg's pitch joint angles (see the module docstring).
+
+def level_foot_ankle_target(trunk_pitch: float, hip_angle: float, knee_angle: float,
+                            ground_pitch: float = 0.0) -> float:
+    """Ankle angle theta_hat_a that puts the sole parallel to the ground, eq. 5.11 in REP 103
+    axes: ``ground_pitch - (theta_tr + theta_h + theta_k)``.
+
+    With ``ground_pitch`` = 0 (level ground) the sole is level, as in the thesis; otherwise
+    the foot's world pitch (:func:`foot_pitch`) is ``ground_pitch``.
     """
-    return -(trunk_pitch + hip_angle + knee_angle)
+    return ground_pitch - (trunk_pitch + hip_angle + knee_angle)
 
 
 def ankle_joint_torque(ankle_angle: float, ankle_rate: float, trunk_pitch: float,
-                       hip_angle: float, knee_angle: float, kp: float, kd: float) -> float:
+                       hip_angle: float, knee_angle: float, kp: float, kd: float,
+                       ground_pitch: float = 0.0) -> float:
     """Joint-level line of eq. 5.10: ``k_p1 (theta_hat_a - theta_a) + k_d1 (0 - dtheta_a)``.
 
     With theta_hat_a from :func:`level_foot_ankle_target`. Used on the stance ankle and,
     alone, on the swing ankle. Not saturated here.
     """
-    target = -(trunk_pitch + hip_angle + knee_angle)
+    target = ground_pitch - (trunk_pitch + hip_angle + knee_angle)
     return kp * (target - ankle_angle) - kd * ankle_rate
 
 

@@ -50,6 +50,12 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
     ParameterSpec('ankle_trunk_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
                   'k_d2, stance-ankle torque per rad/s of trunk pitch rate (eq. 5.10; '
                   'Table 5.3 prints it as a second k_d1 = 1)'),
+    # Ground-pitch estimate for the ankle target (not in the thesis; 0 = eq. 5.11 verbatim).
+    ParameterSpec('ground_pitch_adaptation', float, 0.0, '1 (per step)', 0.0, 1.0,
+                  'share of the gap between the ground-pitch estimate and the stance foot\'s '
+                  'mean world pitch over a single-support phase that the estimate closes at '
+                  'the end of the phase; the ankle targets put the sole at the estimate. '
+                  '0 keeps the sole level (eq. 5.11), 1 follows the last step'),
     # Lateral PD (eq. 5.13-5.14, Table 5.3).
     ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
                   'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
@@ -136,6 +142,7 @@ class PostureControllerParams:
     ankle_kd: float = SPECS_BY_NAME['ankle_kd'].default
     ankle_trunk_kp: float = SPECS_BY_NAME['ankle_trunk_kp'].default
     ankle_trunk_kd: float = SPECS_BY_NAME['ankle_trunk_kd'].default
+    ground_pitch_adaptation: float = SPECS_BY_NAME['ground_pitch_adaptation'].default
     hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
     hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default
     ankle_roll_kp: float = SPECS_BY_NAME['ankle_roll_kp'].default

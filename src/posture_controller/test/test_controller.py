@@ -15,7 +15,7 @@ except ImportError:  # source checkout without the package installed
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from posture_controller import (  # noqa: E402
-    JOINT_NAMES, JointIndexCache, PostureController, joint_index_map,
+    JOINT_NAMES, JointIndexCache, PostureController, PostureControllerParams, joint_index_map,
 )
 
 INDEX = {name: index for index, name in enumerate(JOINT_NAMES)}
@@ -275,3 +275,71 @@ def test_reset_clears_stance_and_fault():
     controller.reset()
     assert controller.last_fault is None
     assert not controller.left_in_stance and not controller.right_in_stance
+
+
+# ----------------------------------------------------------------- ground-pitch estimate
+
+def single_support(estimate, steps, pitch, leg='left'):
+    """`steps` control steps of single support on `leg` with that foot at `pitch`."""
+    for _ in range(steps):
+        estimate.update(leg == 'left', leg == 'right',
+                        pitch if leg == 'left' else 0.0, pitch if leg == 'right' else 0.0)
+
+
+def test_ground_estimate_moves_by_the_adaptation_share_at_the_end_of_each_phase():
+    from posture_controller.controller import GroundPitchEstimate
+    estimate = GroundPitchEstimate(adaptation=0.5)
+    single_support(estimate, 100, 0.2, 'left')
+    assert estimate.value == 0.0                      # the phase is still open
+    single_support(estimate, 100, 0.2, 'right')       # left phase ends: 0 + 0.5 (0.2 - 0)
+    assert estimate.value == pytest.approx(0.1)
+    estimate.update(True, True, 0.2, 0.2)             # double support ends the right phase
+    assert estimate.value == pytest.approx(0.15)
+
+
+def test_ground_estimate_ignores_bounces_and_is_bounded():
+    from posture_controller.controller import (
+        GROUND_PITCH_LIMIT, GROUND_PITCH_MIN_PHASE_STEPS, GroundPitchEstimate,
+    )
+    estimate = GroundPitchEstimate(adaptation=1.0)
+    single_support(estimate, GROUND_PITCH_MIN_PHASE_STEPS - 1, 0.3, 'left')
+    estimate.update(True, True, 0.0, 0.0)
+    assert estimate.value == 0.0                      # too short: a bounce
+    single_support(estimate, GROUND_PITCH_MIN_PHASE_STEPS, 2.0, 'left')
+    estimate.update(False, False, 0.0, 0.0)
+    assert estimate.value == GROUND_PITCH_LIMIT       # a foot tipped 2 rad is not ground
+    estimate.reset()
+    assert estimate.value == 0.0
+
+
+def test_without_adaptation_the_sole_stays_level_on_a_slope():
+    controller = PostureController()                  # Table 5.3: adaptation 0
+    q = np.zeros(10)
+    q[INDEX['l_ankle_pitch']] = 0.17                  # left foot flat on a 10 deg downslope
+    for _ in range(200):
+        torques = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N,
+                                     SWING_N).copy()
+    controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, SWING_N, STANCE_N)
+    assert controller.ground_pitch == 0.0
+    # the level target turns the flat foot toe-up against the ground (saturated)
+    assert torques[INDEX['l_ankle_pitch']] == pytest.approx(
+        -min(50.0 * 0.17, controller.params.ankle_torque_limit))
+
+
+def test_with_adaptation_the_ankle_targets_follow_the_learnt_slope():
+    controller = PostureController(
+        PostureControllerParams(ground_pitch_adaptation=1.0))
+    q = np.zeros(10)
+    q[INDEX['l_ankle_pitch']] = 0.17                  # left foot flat on a 10 deg downslope
+    for _ in range(200):
+        controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
+    assert controller.ground_pitch == 0.0             # learnt when the phase ends
+    torques = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N)
+    assert controller.ground_pitch == pytest.approx(0.17)
+    # Both soles now target the slope: the flat left foot feels no joint torque, the level
+    # right foot is turned toe-down towards it (trunk upright: no trunk term).
+    assert torques[INDEX['l_ankle_pitch']] == pytest.approx(0.0)
+    assert torques[INDEX['r_ankle_pitch']] == pytest.approx(
+        min(50.0 * 0.17, controller.params.ankle_torque_limit))
+    controller.reset()
+    assert controller.ground_pitch == 0.0
