@@ -27,7 +27,7 @@ non-finite value is ever published.
 """
 from __future__ import annotations
 
-import dataclasses
+import functools
 import math
 import sys
 import time
@@ -54,20 +54,8 @@ from node_support.executor import run_node
 THROTTLE_S = 2.0
 
 
-@dataclasses.dataclass(frozen=True)
-class Spec:
-    """A node parameter (see node_support.parameters for the fields)."""
-
-    name: str
-    type: type
-    default: object
-    unit: str
-    description: str
-    min: float | None = None
-    max: float | None = None
-    choices: tuple | None = None
-    runtime_changeable: bool = False
-
+Spec = functools.partial(spec_params.Spec, runtime_changeable=False)
+"""A node parameter (node_support.parameters.Spec); none can change at run time."""
 
 PARAMETER_SPECS = (
     Spec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
@@ -84,18 +72,20 @@ PARAMETER_SPECS = (
     Spec('roughness_m', float, 0.0, 'm', "height amplitude of 'uneven'", 0.0, 0.05),
     Spec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, 2**31 - 1),
     Spec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
-         'from; empty for the home keyframe'),
+         'from; empty for the home keyframe', item=float, length=len(JOINT_NAMES),
+         allow_empty=True),
     Spec('torque_limits', list, list(DEFAULT_TORQUE_LIMITS), 'N m', 'motor torque limit '
-         'per joint, in joint_names order'),
+         'per joint, in joint_names order, each in (0, 1000]', item=float,
+         length=len(JOINT_NAMES)),
     Spec('joints', list, list(JOINT_NAMES), '', 'order of the values in '
-         '/effort_controller/commands'),
+         '/effort_controller/commands', item=str, length=len(JOINT_NAMES)),
     Spec('command_timeout', float, 0.1, 's', 'realtime: a command older than this (wall '
          'clock) is replaced by zero torque', 0.001, 60.0),
     Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
          'and re-publishing the state', 0.01, 60.0),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
          'start stepping once each of these has a publisher and a subscriber '
-         '(/topic:N: N subscribers)'),
+         '(/topic:N: N subscribers)', item=str),
     Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
          'lower than this above the ground', 0.0, 0.3),
     Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
@@ -112,26 +102,9 @@ _SPECS = {s.name: s for s in PARAMETER_SPECS}
 
 
 def validate(name: str, value):
-    """Check one node parameter; returns the value to use or raises ValueError."""
-    spec = _SPECS[name]
-    if spec.type is bool:
-        if not isinstance(value, bool):
-            raise ValueError(f'{name}={value!r} must be true or false')
-        return value
-    if spec.type is str:
-        if spec.choices and value not in spec.choices:
-            raise ValueError(f'{name}={value!r} must be one of {list(spec.choices)}')
-        return value
-    if spec.type is list:
-        return list(value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name}={value!r} is not a number ({spec.unit})')
-    if spec.type is int and not float(value).is_integer():
-        raise ValueError(f'{name}={value!r} must be an integer')
-    if not spec.min <= value <= spec.max:
-        raise ValueError(f'{name}={value!r} out of range [{spec.min}, {spec.max}] '
-                         f'({spec.unit})')
-    return spec.type(value)
+    """Check one node parameter; returns the value to use or raises ValueError naming the
+    parameter, the value and what is allowed (node_support.parameters.check)."""
+    return spec_params.check(_SPECS[name], value)
 
 
 def _stamp(msg_stamp, t_ns: int) -> None:

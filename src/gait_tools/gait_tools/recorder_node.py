@@ -9,8 +9,11 @@ Parameters:
   output (string, required): the bag folder to create; it must not exist.
   topics (string[]): topics to record; default: every topic of the walking graph.
   storage (string): 'mcap' (default) or 'sqlite3'.
-  queue_depth (int): history depth of each reliable subscription (default 1000): how many
-    messages may wait while the recorder catches up before any is dropped.
+  queue_depth (int, [1, 100000]): history depth of each reliable subscription (default
+    1000): how many messages may wait while the recorder catches up before any is dropped.
+All four are read once at start-up, so they are read-only: `ros2 param set` is refused. A bad
+start-up value exits with status 2 and one line naming the parameter, the value and what is
+allowed; SIGINT or SIGTERM finalise the bag and exit with status 0.
 """
 from __future__ import annotations
 
@@ -19,11 +22,18 @@ import sys
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
+from node_support import parameters as spec_params
 from node_support.executor import run_node
-from node_support.parameters import ParameterError
+from node_support.parameters import ParameterError, Spec
+
+PARAMETER_SPECS = (
+    Spec('output', str, '', '', 'bag folder to create (must not exist)'),
+    Spec('topics', list, list(GRAPH_TOPICS), '', 'topics to record', item=str),
+    Spec('storage', str, 'mcap', '', 'bag storage format', choices=('mcap', 'sqlite3')),
+    Spec('queue_depth', int, 1000, 'messages', 'history depth per subscription', 1, 100000),
+)
 
 
 def message_class(msgtype: str):
@@ -37,25 +47,16 @@ class RecorderNode(Node):
 
     def __init__(self) -> None:
         super().__init__('recorder_node')
-        output = self.declare_parameter(
-            'output', '', ParameterDescriptor(description='bag folder to create')).value
-        topics = self.declare_parameter(
-            'topics', list(GRAPH_TOPICS),
-            ParameterDescriptor(description='topics to record')).value
-        storage = self.declare_parameter(
-            'storage', 'mcap', ParameterDescriptor(description="'mcap' or 'sqlite3'")).value
-        depth = self.declare_parameter(
-            'queue_depth', 1000,
-            ParameterDescriptor(description='history depth per subscription [messages]',
-                                integer_range=[IntegerRange(from_value=1, to_value=100000,
-                                                            step=1)])).value
+        values = spec_params.declare_checked(self, PARAMETER_SPECS)
+        output, topics = values['output'], values['topics']
+        storage, depth = values['storage'], values['queue_depth']
         if not output:
             raise ParameterError('parameter output is empty: give the bag folder to create, '
-                             'e.g. --ros-args -p output:=runs/my_walk/bag')
+                                 'e.g. --ros-args -p output:=runs/my_walk/bag')
         unknown = [t for t in topics if t not in GRAPH_TOPICS]
         if unknown:
-            raise ParameterError(f'topics {unknown} are not topics of the walking graph; known: '
-                             f'{sorted(GRAPH_TOPICS)}')
+            raise ParameterError(f'topics {unknown} are not topics of the walking graph; '
+                                 f'known: {sorted(GRAPH_TOPICS)}')
         selected = {t: GRAPH_TOPICS[t] for t in topics}
         try:
             self.writer = BagWriter(output, selected, storage=storage)

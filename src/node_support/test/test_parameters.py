@@ -82,3 +82,44 @@ def test_live_change_is_validated_and_a_rejected_change_keeps_the_old_value(cont
     read_only = node.set_parameters([Parameter('model', value='b')])[0]
     assert not read_only.successful and node.get_parameter('model').value == 'a'
     node.destroy_node()
+
+
+def test_check_names_parameter_value_and_what_is_allowed():
+    from node_support.parameters import Spec, check
+    limit = Spec('limit', float, 1.0, 'm', 'a length', 0.0, 0.3)
+    assert check(limit, 0) == 0.0 and isinstance(check(limit, 0), float)
+    for bad, text in ((0.5, "limit=0.5 out of range; allowed: [0.0, 0.3] (m)"),
+                      ('abc', "limit='abc' is not a number; allowed: [0.0, 0.3] (m)"),
+                      (True, 'limit=True is not a number'),
+                      (float('nan'), 'limit=nan out of range')):
+        with pytest.raises(ValueError, match=text.replace('[', r'\[').replace('(', r'\(')
+                           .replace(')', r'\)').replace(']', r'\]')):
+            check(limit, bad)
+    mode = Spec('mode', str, 'sync', '', 'a mode', choices=('sync', 'realtime'))
+    assert check(mode, 'realtime') == 'realtime'
+    with pytest.raises(ValueError, match=r"mode=5: allowed: one of \['sync', 'realtime'\]"):
+        check(mode, 5)
+    limits = Spec('limits', list, [1.0] * 3, 'N m', 'limits', item=float, length=3)
+    assert check(limits, [1, 2, 3]) == [1.0, 2.0, 3.0]
+    for bad, text in ((5.0, 'limits=5.0 is not a list; allowed: a list of 3 numbers'),
+                      ([1.0], 'limits=[1.0] has 1 items'),
+                      ([1.0, 'x', 2.0], "limits[1]='x' is not a number")):
+        with pytest.raises(ValueError, match=text.replace('[', r'\[').replace(']', r'\]')):
+            check(limits, bad)
+    pose = Spec('pose', list, [], 'rad', 'pose', item=float, length=2, allow_empty=True)
+    assert check(pose, []) == [] and check(pose, [0.1, 0.2]) == [0.1, 0.2]
+    topics = Spec('topics', list, ['/a'], '', 'topics', item=str)
+    with pytest.raises(ValueError, match="topics=\\[5, 6\\]: 5 is not a string"):
+        check(topics, [5, 6])
+
+
+def test_a_bad_start_up_value_of_the_wrong_type_gets_the_range_appended(context):
+    # a core validator whose message omits the range: declare appends it
+    def terse(name, value):
+        if not isinstance(value, float):
+            raise ValueError(f'{name}={value!r} is not a number')
+        return value
+    node = make_node(context, [('gain', 'x')])
+    with pytest.raises(ParameterError, match=r"gain='x' is not a number; allowed: \[0.0, 10.0\]"):
+        declare(node, SPECS[:1], terse)
+    node.destroy_node()
