@@ -10,6 +10,7 @@ command line tool (:mod:`.oscillator_lab`).
 from .conditions import OscillationConditionWarning
 from .factory import cpg_from_preset, create_cpg
 from .matsuoka import (
+    MAX_STEP_DT,
     CpgDivergedError,
     MatsuokaCpg,
     MatsuokaNetwork,
@@ -31,6 +32,7 @@ from .van_der_pol import VanDerPolCpg, VanDerPolOscillator
 
 __all__ = [
     'CPG_JOINT_NAMES',
+    'MAX_STEP_DT',
     'PARAMETER_SPECS',
     'CpgDivergedError',
     'MatsuokaCpg',

@@ -53,6 +53,12 @@ INITIAL_ASYMMETRY = 0.1
 #: Sum of |state| above which a CPG counts as diverged (state units, rad).
 DIVERGENCE_LIMIT = 1.0e6
 
+#: Largest dt one CPG ``step`` integrates (s). A longer gap (a stalled or restarted input,
+#: a corrupt stamp) is refused with ValueError: integrating it with the feedback of one
+#: state means nothing, and an unbounded dt is unbounded work (1e7 s would be 5e9 RK4
+#: substeps). cpg_node does not integrate over such a gap (see its docstring).
+MAX_STEP_DT = 1.0
+
 #: Hysteresis of the online up-crossing detector of the hip output (rad).
 _CROSSING_HYSTERESIS = 1.0e-3
 
@@ -574,9 +580,9 @@ class MatsuokaCpg:
 
         ``joint_angles`` (rad) and ``joint_velocities`` (rad/s) are length-4 sequences in
         CPG_JOINT_NAMES order; the stance flags switch the feedback of each leg on. dt == 0
-        returns the current targets without integrating; dt < 0 or any non-finite input
-        raises ValueError. The returned array is the read-only ``targets`` view, overwritten
-        by the next call: copy it to keep it.
+        returns the current targets without integrating; dt outside [0, MAX_STEP_DT] or any
+        non-finite input raises ValueError (naming it). The returned array is the read-only
+        ``targets`` view, overwritten by the next call: copy it to keep it.
         Raises CpgDivergedError if the state grows without bound.
         """
         try:
@@ -597,8 +603,8 @@ class MatsuokaCpg:
         # one check for all nine inputs: a sum of finite floats is finite, inf or nan spread
         if not math.isfinite(dt + a0 + a1 + a2 + a3 + d0 + d1 + d2 + d3):
             _raise_non_finite(dt, (a0, a1, a2, a3), (d0, d1, d2, d3))
-        if dt < 0.0:
-            raise ValueError(f'dt={dt} must be >= 0 (s)')
+        if not 0.0 <= dt <= MAX_STEP_DT:
+            raise ValueError(f'dt={dt} out of range [0, {MAX_STEP_DT}] (s)')
         if self._diverged:
             raise CpgDivergedError('MatsuokaCpg diverged earlier; call reset()')
         if dt == 0.0:
@@ -692,7 +698,13 @@ def _raise_non_finite(dt, angles, velocities):
         for name, value in zip(CPG_JOINT_NAMES, values):
             if not math.isfinite(value):
                 raise ValueError(f'{label}[{name}]={value} must be finite ({unit})')
-    raise ValueError('non-finite input')  # overflow of the sum of finite values
+    # every input finite, but their sum overflowed: name the largest one
+    label, name, value, unit = max(
+        ((label, name, value, unit) for label, values, unit in (
+            ('joint_angles', angles, 'rad'), ('joint_velocities', velocities, 'rad/s'))
+         for name, value in zip(CPG_JOINT_NAMES, values)), key=lambda item: abs(item[2]))
+    raise ValueError(f'{label}[{name}]={value} is too large: the inputs overflow float '
+                     f'arithmetic ({unit})')
 
 
 def _make_rk4(p: MatsuokaCpgParams):

@@ -277,7 +277,10 @@ def run(argv: Sequence[str] | None = None) -> dict:
         raise LabError(f'--duration {duration} must be at least four steps of --dt {dt} (s)')
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
-        result = simulate(network, settings, duration, dt)
+        try:
+            result = simulate(network, settings, duration, dt)
+        except ValueError as exc:   # e.g. a --dt above the CPG's MAX_STEP_DT
+            raise LabError(str(exc)) from exc
     messages = [str(w.message) for w in caught]
     summary = analysis.summarize(result['outputs'], dt,
                                  phase_signals=result.get('phase_signals'))

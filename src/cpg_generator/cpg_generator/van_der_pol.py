@@ -19,6 +19,7 @@ from .integration import Rk4, float_rk4
 from .matsuoka import (
     DIVERGENCE_LIMIT,
     CpgDivergedError,
+    MAX_STEP_DT,
     _raise_non_finite,
     check_runtime_change,
     reset_frequency_tracker,
@@ -287,7 +288,8 @@ class VanDerPolCpg:
         """Advance by ``dt`` seconds and return the joint targets (4,), rad.
 
         Same contract as :meth:`MatsuokaCpg.step`: length-4 inputs in CPG_JOINT_NAMES order,
-        dt == 0 returns the current targets, dt < 0 or non-finite input -> ValueError,
+        dt == 0 returns the current targets, dt outside [0, MAX_STEP_DT] or non-finite
+        input -> ValueError,
         CpgDivergedError if the state grows without bound.
         """
         try:
@@ -301,8 +303,8 @@ class VanDerPolCpg:
         d0, d1, d2, d3 = float(d0), float(d1), float(d2), float(d3)
         if not math.isfinite(dt + a0 + a1 + a2 + a3 + d0 + d1 + d2 + d3):
             _raise_non_finite(dt, (a0, a1, a2, a3), (d0, d1, d2, d3))
-        if dt < 0.0:
-            raise ValueError(f'dt={dt} must be >= 0 (s)')
+        if not 0.0 <= dt <= MAX_STEP_DT:
+            raise ValueError(f'dt={dt} out of range [0, {MAX_STEP_DT}] (s)')
         if self._diverged:
             raise CpgDivergedError('VanDerPolCpg diverged earlier; call reset()')
         if dt == 0.0:
