@@ -24,13 +24,12 @@ import sys
 import time
 
 from geometry_msgs.msg import WrenchStamped
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from cpg_generator.factory import create_cpg
-from cpg_generator.matsuoka import CpgDivergedError
+from cpg_generator.matsuoka import MAX_STEP_DT, CpgDivergedError
 from cpg_generator.params import (CPG_JOINT_NAMES, PARAMETER_SPECS, parameter_names,
                                   validate_parameter)
 from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
@@ -40,7 +39,21 @@ from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
+WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 THROTTLE_S = 2.0
+
+#: The node's own parameters (the CPG's are cpg_generator.params.PARAMETER_SPECS).
+NODE_SPECS = (
+    spec_params.Spec('joint_names', list, list(CPG_JOINT_NAMES), '',
+                     'the joints the four oscillators drive, in the order l_hip, l_knee, '
+                     'r_hip, r_knee: read from /joint_states, named in the targets',
+                     item=str, length=4),
+    spec_params.Spec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
+                     '(newest wrenches)', choices=('sync', 'realtime')),
+    spec_params.Spec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
+                     'a leg is in stance (its feedback active) when its foot normal force '
+                     'exceeds this', 0.0, 1000.0),
+)
 
 
 def _validate(name, value):
@@ -62,35 +75,20 @@ class CpgNode(Node):
         self.add_on_set_parameters_callback(
             spec_params.on_set_callback(specs, self._validate_live, self._apply))
 
-        self.joint_names = list(self.declare_parameter(
-            'joint_names', list(CPG_JOINT_NAMES), ParameterDescriptor(
-                description='the joints the four oscillators drive, in the order l_hip, '
-                'l_knee, r_hip, r_knee: read from /joint_states, named in the targets',
-                read_only=True)).value)
-        if len(self.joint_names) != 4 or len(set(self.joint_names)) != 4:
+        node_values = spec_params.declare_checked(self, NODE_SPECS)
+        self.joint_names = node_values['joint_names']
+        if len(set(self.joint_names)) != 4:
             raise spec_params.ParameterError(
                 f'joint_names={self.joint_names}: need 4 distinct names (l_hip, l_knee, '
                 'r_hip, r_knee order)')
-        self.mode = self.declare_parameter('mode', 'sync', ParameterDescriptor(
-            description="'sync' (pair inputs by stamp) or 'realtime' (newest wrenches)",
-            read_only=True)).value
-        if self.mode not in ('sync', 'realtime'):
-            raise spec_params.ParameterError(f"mode={self.mode!r}: must be 'sync' or 'realtime'")
-        self.stance_force = self.declare_parameter(
-            'stance_force_threshold', STANCE_FORCE_THRESHOLD_N, ParameterDescriptor(
-                description='a leg is in stance (its feedback active) when its foot normal '
-                'force exceeds this [N]', read_only=True, dynamic_typing=True)).value
-        if isinstance(self.stance_force, bool) or not isinstance(self.stance_force,
-                                                                 (int, float)) \
-                or not 0.0 <= self.stance_force <= 1000.0:
-            raise spec_params.ParameterError(
-                f'stance_force_threshold={self.stance_force!r} out of range [0, 1000] N')
-        self.stance_force = float(self.stance_force)
+        self.mode = node_values['mode']
+        self.stance_force = node_values['stance_force_threshold']
 
         self._pairing = StampPairing(INPUTS, primary='joint_states')
         self._index_names = None
         self._index = None
         self._last_stamp_ns = None
+        self._stance = (False, False)   # of the last accepted tick, re-sent with its targets
         self._warned = {}
         self._targets_msg = JointState(name=list(self.joint_names))
         self._state_msg = CpgState(model=values['model'],
@@ -119,10 +117,20 @@ class CpgNode(Node):
         self.cpg.set_parameter(name, value)
         self.get_logger().info(f'{name} set to {value}')
 
-    def _warn(self, key: str, text: str) -> None:
+    def _throttled(self, key: str) -> bool:
+        """True at most once per THROTTLE_S wall-clock seconds per kind of message."""
         now = time.monotonic()
-        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
-            self._warned[key] = now
+        if now - self._warned.get(key, -math.inf) < THROTTLE_S:
+            return False
+        self._warned[key] = now
+        return True
+
+    def _error(self, key: str, text: str) -> None:
+        if self._throttled(key):
+            self.get_logger().error(text)
+
+    def _warn(self, key: str, text: str) -> None:
+        if self._throttled(key):
             self.get_logger().warning(text)
 
     def _on_input(self, name: str):
@@ -139,37 +147,78 @@ class CpgNode(Node):
         return callback
 
     def _joint_values(self, msg: JointState):
-        """Angles and rates of the four CPG joints from `msg`, looked up by name."""
-        if msg.name != self._index_names:
-            missing = [j for j in self.joint_names if j not in msg.name]
-            if missing:
-                raise ValueError(f'/joint_states lacks {missing}')
-            self._index = [list(msg.name).index(j) for j in self.joint_names]
-            self._index_names = list(msg.name)
+        """Angles and rates of the four CPG joints from `msg`, looked up by name.
+
+        ValueError naming the field and the problem for a malformed message."""
         if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name):
             raise ValueError(f'/joint_states has {len(msg.name)} names, {len(msg.position)} '
                              f'positions, {len(msg.velocity)} velocities; expected equal')
-        return ([msg.position[i] for i in self._index], [msg.velocity[i] for i in self._index])
+        if msg.name != self._index_names:
+            names = list(msg.name)
+            missing = [j for j in self.joint_names if j not in names]
+            if missing:
+                raise ValueError(f'/joint_states lacks {missing} (name has {names})')
+            twice = [j for j in self.joint_names if names.count(j) > 1]
+            if twice:
+                raise ValueError(f'/joint_states names {twice} more than once')
+            self._index = [names.index(j) for j in self.joint_names]
+            self._index_names = names
+        angles = [msg.position[i] for i in self._index]
+        rates = [msg.velocity[i] for i in self._index]
+        for field, values in (('position', angles), ('velocity', rates)):
+            for joint, value in zip(self.joint_names, values):
+                if not math.isfinite(value):
+                    raise ValueError(f'/joint_states {field}[{joint}]={value} is not finite')
+        return angles, rates
+
+    def _wrench_force(self, inputs: dict, name: str) -> float:
+        """The normal force of one foot wrench; ValueError naming a non-finite field."""
+        wrench = inputs[name].wrench
+        for part in ('force', 'torque'):
+            vector = getattr(wrench, part)
+            for axis in 'xyz':
+                value = getattr(vector, axis)
+                if not math.isfinite(value):
+                    raise ValueError(f'{WRENCH_TOPICS[name]} wrench.{part}.{axis}={value} is '
+                                     'not finite')
+        return wrench.force.z
 
     def _update(self, inputs: dict) -> None:
         joint_state = inputs['joint_states']
         t_ns = stamp_ns(joint_state.header.stamp)
-        dt = 0.0 if self._last_stamp_ns is None else (t_ns - self._last_stamp_ns) * 1e-9
-        stance_left = leg_in_stance(inputs['left_wrench'].wrench.force.z, self.stance_force)
-        stance_right = leg_in_stance(inputs['right_wrench'].wrench.force.z, self.stance_force)
+        stance = self._stance
         try:
-            if dt < 0:
-                raise ValueError(f'stamp went backwards by {-dt:.6f} s')
+            force_left = self._wrench_force(inputs, 'left_wrench')
+            force_right = self._wrench_force(inputs, 'right_wrench')
             angles, rates = self._joint_values(joint_state)
-            self.cpg.step(dt, angles, rates, stance_left, stance_right)
-            self._last_stamp_ns = t_ns
+            dt = 0.0 if self._last_stamp_ns is None else (t_ns - self._last_stamp_ns) * 1e-9
+            if -MAX_STEP_DT <= dt < 0.0:
+                raise ValueError(f'/joint_states header.stamp went backwards by {-dt:.6f} s '
+                                 f'(t = {t_ns * 1e-9:.6f} s)')
         except ValueError as exc:
-            self._warn('input', f'{exc}; CPG not advanced, previous targets re-sent')
+            self._error('input', f'{exc}; rejected: CPG not advanced, previous targets re-sent')
+            self._publish(joint_state.header.stamp, *stance)
+            return
+        if abs(dt) > MAX_STEP_DT:
+            # a stalled or restarted publisher, or a corrupt stamp: nothing to integrate
+            self._warn('gap', f'/joint_states header.stamp jumped by {dt:+.3f} s (more than '
+                       f'{MAX_STEP_DT:g} s): the CPG is not integrated over the gap; its '
+                       f'time base is now t = {t_ns * 1e-9:.6f} s')
+            dt = 0.0
+        stance = (leg_in_stance(force_left, self.stance_force),
+                  leg_in_stance(force_right, self.stance_force))
+        try:
+            self.cpg.step(dt, angles, rates, *stance)
+        except ValueError as exc:   # the core's own checks; nothing above should reach it
+            self._error('input', f'{exc}; rejected: CPG not advanced, previous targets re-sent')
+            self._publish(joint_state.header.stamp, *self._stance)
+            return
         except CpgDivergedError as exc:
             self.get_logger().error(f'CPG diverged ({exc}); reset to its initial state')
             self.cpg.reset()
-            self._last_stamp_ns = t_ns
-        self._publish(joint_state.header.stamp, stance_left, stance_right)
+        self._last_stamp_ns = t_ns
+        self._stance = stance
+        self._publish(joint_state.header.stamp, *stance)
 
     def _publish(self, stamp, stance_left: bool, stance_right: bool) -> None:
         cpg = self.cpg
