@@ -12,6 +12,11 @@ import math
 # Below this squared norm a quaternion carries no orientation (it is "zero").
 _MIN_QUATERNION_NORM_SQUARED = 1e-12
 
+#: An orientation quaternion whose norm differs from 1 by more than this is refused
+#: (ValueError): an IMU driver or filter that sends it is broken. Within it (float rounding,
+#: a filter's drift between normalisations) the quaternion is normalised.
+QUATERNION_NORM_TOLERANCE = 0.01
+
 
 def _check_quaternion(x: float, y: float, z: float, w: float) -> float:
     """Return the squared norm of (x, y, z, w), raising ValueError if unusable."""
@@ -19,11 +24,16 @@ def _check_quaternion(x: float, y: float, z: float, w: float) -> float:
     if not math.isfinite(norm_squared):
         raise ValueError(
             f'quaternion (x={x}, y={y}, z={z}, w={w}) is not finite; expected finite '
-            'components with a non-zero norm')
+            'components of a unit quaternion')
     if norm_squared < _MIN_QUATERNION_NORM_SQUARED:
         raise ValueError(
-            f'quaternion (x={x}, y={y}, z={z}, w={w}) has zero norm; expected a non-zero '
-            'norm (it is normalised internally)')
+            f'quaternion (x={x}, y={y}, z={z}, w={w}) has zero norm; expected a unit '
+            'quaternion')
+    norm = math.sqrt(norm_squared)
+    if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
+        raise ValueError(
+            f'quaternion (x={x}, y={y}, z={z}, w={w}) has norm {norm:.6g}; expected a unit '
+            f'quaternion (norm within {QUATERNION_NORM_TOLERANCE:g} of 1)')
     return norm_squared
 
 
@@ -32,8 +42,9 @@ def trunk_pitch_from_quaternion(x: float, y: float, z: float, w: float) -> float
 
     ZYX (yaw-pitch-roll) decomposition: pitch = asin(2 (w y - z x)) for a unit
     quaternion, in [-pi/2, pi/2]; positive = leaning forward (REP 103, about +y). A
-    non-unit quaternion is normalised (the formula is divided by the squared norm).
-    Raises ValueError for a zero or non-finite quaternion.
+    quaternion whose norm is within QUATERNION_NORM_TOLERANCE of 1 is normalised (the
+    formula is divided by the squared norm). Raises ValueError for a zero, non-finite or
+    non-unit quaternion.
     """
     norm_squared = _check_quaternion(x, y, z, w)
     sine = 2.0 * (w * y - z * x) / norm_squared
@@ -56,7 +67,8 @@ def trunk_pitch_rate_from_gyro(x: float, y: float, z: float, w: float,
     omega_z = -pitch_rate sin(roll) + yaw_rate cos(pitch) cos(roll), hence exactly
     pitch_rate = omega_y cos(roll) - omega_z sin(roll). To first order in the roll angle
     this is simply the gyro's y component (the roll of a walking trunk is a few degrees).
-    Raises ValueError for a zero or non-finite quaternion or a non-finite gyro reading.
+    Raises ValueError for a zero, non-finite or non-unit quaternion (see
+    :func:`trunk_pitch_from_quaternion`) or a non-finite gyro reading.
     """
     _check_quaternion(x, y, z, w)
     if not (math.isfinite(gyro_x) and math.isfinite(gyro_y) and math.isfinite(gyro_z)):

@@ -78,10 +78,19 @@ def test_gimbal_lock_stays_in_range():
         0.5 * math.pi)
 
 
-def test_non_unit_quaternion_is_normalised():
+def test_near_unit_quaternion_is_normalised():
     q = from_yaw_pitch_roll(0.3, -0.4, 0.1)
-    for scale in (1e-3, 0.5, 7.0, -2.0):
+    for scale in (0.991, 0.999, 1.009, -1.0, -1.009):
         assert trunk_pitch_from_quaternion(*[scale * c for c in q]) == pytest.approx(-0.4)
+
+
+@pytest.mark.parametrize('scale', [1e-3, 0.5, 0.989, 1.011, 7.0, -2.0])
+def test_non_unit_quaternion_raises_naming_its_norm(scale):
+    q = [scale * c for c in from_yaw_pitch_roll(0.3, -0.4, 0.1)]
+    with pytest.raises(ValueError, match=f'has norm {abs(scale):.6g}; expected a unit'):
+        trunk_pitch_from_quaternion(*q)
+    with pytest.raises(ValueError, match='expected a unit quaternion'):
+        trunk_pitch_rate_from_gyro(*q, 0.0, 0.0, 0.0)
 
 
 @pytest.mark.parametrize('q', [(0.0, 0.0, 0.0, 0.0), (1e-9, 0.0, 0.0, 0.0),
