@@ -24,7 +24,6 @@ import time
 
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
@@ -39,7 +38,21 @@ from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, J
                                 validate_parameter)
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
+WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 THROTTLE_S = 2.0
+
+#: The node's own parameters (the control law's are posture_controller.PARAMETER_SPECS).
+NODE_SPECS = (
+    spec_params.Spec('joints', list, list(JOINT_NAMES), '',
+                     'output order of /effort_controller/commands (joint names)', item=str),
+    spec_params.Spec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
+                     '(newest inputs)', choices=('sync', 'realtime')),
+    spec_params.Spec('input_timeout', float, 0.05, 's', 'realtime mode: inputs older than '
+                     'this give the safe output (sim time)', 0.001, 60.0),
+    spec_params.Spec('sync_wait_timeout', float, 1.0, 's', 'sync mode: wait this long for '
+                     'the rest of a tick before answering with the safe output (wall clock)',
+                     0.001, 60.0),
+)
 
 
 class PostureControllerNode(Node):
@@ -55,25 +68,15 @@ class PostureControllerNode(Node):
         self.add_on_set_parameters_callback(spec_params.on_set_callback(
             PARAMETER_SPECS, self._validate_live, self.controller.set_parameter))
 
-        self.joints = list(self.declare_parameter(
-            'joints', list(JOINT_NAMES), ParameterDescriptor(
-                description='output order of /effort_controller/commands (joint names)',
-                read_only=True)).value)
+        node_values = spec_params.declare_checked(self, NODE_SPECS)
+        self.joints = node_values['joints']
         unknown = [j for j in self.joints if j not in JOINT_NAMES]
         if unknown or len(set(self.joints)) != len(self.joints) or not self.joints:
             raise spec_params.ParameterError(
                 f'joints={self.joints}: each must be one of {list(JOINT_NAMES)}, no repeats')
-        self.mode = self.declare_parameter('mode', 'sync', ParameterDescriptor(
-            description="'sync' (pair inputs by stamp) or 'realtime' (newest inputs)",
-            read_only=True)).value
-        if self.mode not in ('sync', 'realtime'):
-            raise spec_params.ParameterError(f"mode={self.mode!r}: must be 'sync' or 'realtime'")
-        self.input_timeout_ns = int(1e9 * self._positive_param(
-            'input_timeout', 0.05, 'realtime mode: inputs older than this give the safe '
-            'output [s, sim time]'))
-        self.sync_wait_timeout = self._positive_param(
-            'sync_wait_timeout', 1.0, 'sync mode: wait this long for the rest of a tick '
-            'before answering with the safe output [s, wall clock]')
+        self.mode = node_values['mode']
+        self.input_timeout_ns = int(1e9 * node_values['input_timeout'])
+        self.sync_wait_timeout = node_values['sync_wait_timeout']
 
         self._out_index = np.array([JOINT_NAMES.index(j) for j in self.joints])
         self._state_index = JointIndexCache(JOINT_NAMES)
@@ -84,6 +87,7 @@ class PostureControllerNode(Node):
         self._command = Float64MultiArray()
         self._pairing = StampPairing(INPUTS, primary='joint_states')
         self._waiting_since = None
+        self._last_state_ns = None
         self._warned = {}
 
         # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
@@ -106,14 +110,6 @@ class PostureControllerNode(Node):
 
     # -------------------------------------------------------------- parameters
 
-    def _positive_param(self, name, default, description) -> float:
-        value = self.declare_parameter(name, default, ParameterDescriptor(
-            description=description, read_only=True, dynamic_typing=True)).value
-        if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                or not 0.0 < value <= 60.0:
-            raise spec_params.ParameterError(f'{name}={value!r} out of range (0, 60] s')
-        return float(value)
-
     def _validate_live(self, name, value):
         """Validate one value and the whole parameter set it would make."""
         value = validate_parameter(name, value)
@@ -122,12 +118,23 @@ class PostureControllerNode(Node):
 
     # -------------------------------------------------------------- inputs
 
-    def _warn(self, key: str, text: str) -> None:
-        """A warning at most every THROTTLE_S wall-clock seconds per kind."""
+    def _throttled(self, key: str) -> bool:
+        """True at most once per THROTTLE_S wall-clock seconds per kind of message."""
         now = time.monotonic()
-        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
-            self._warned[key] = now
+        if now - self._warned.get(key, -math.inf) < THROTTLE_S:
+            return False
+        self._warned[key] = now
+        return True
+
+    def _warn(self, key: str, text: str) -> None:
+        """A warning (a stall, a timeout) at most every THROTTLE_S seconds per kind."""
+        if self._throttled(key):
             self.get_logger().warning(text)
+
+    def _error(self, key: str, text: str) -> None:
+        """An error (a rejected message) at most every THROTTLE_S seconds per kind."""
+        if self._throttled(key):
+            self.get_logger().error(text)
 
     def _on_input(self, name: str):
         pairing = self._pairing
@@ -138,11 +145,24 @@ class PostureControllerNode(Node):
         return callback
 
     def _on_joint_state(self, msg: JointState) -> None:
-        ready = self._pairing.put('joint_states', stamp_ns(msg.header.stamp), msg)
+        tick = stamp_ns(msg.header.stamp)
+        previous, self._last_state_ns = self._last_state_ns, tick
+        if previous is not None and tick < previous:
+            # rejected; the next state is compared with this one, so a restarted simulator
+            # (stamps from 0 again) costs one tick of safe output, not the rest of the run
+            self._error('stamp', f'/joint_states header.stamp went backwards by '
+                        f'{(previous - tick) * 1e-9:.6f} s (t = {tick * 1e-9:.6f} s); '
+                        'rejected: safe output')
+            self._publish_safe(msg)
+            return
+        ready = self._pairing.put('joint_states', tick, msg)
         if self.mode == 'sync':
             if ready:
                 self._answer(self._pairing.take())
-            else:
+            elif tick != previous:
+                # a new tick: wait for its other inputs. A re-published copy of the same
+                # state (the simulator waiting for an answer) does not restart the wait,
+                # or a missing CPG would never be answered.
                 self._waiting_since = time.monotonic()
             return
         # realtime: answer now with the newest of everything else
@@ -173,26 +193,52 @@ class PostureControllerNode(Node):
     # -------------------------------------------------------------- output
 
     def _read_joint_state(self, msg: JointState) -> bool:
-        """Fill positions and velocities from `msg` by name; False (and warn) if unusable."""
+        """Fill positions and velocities from `msg` by name; False (and an error) if unusable.
+
+        Non-finite values are copied too (the safe output brakes only the finite rates)."""
         try:
             index = self._state_index.lookup(msg.name)
         except ValueError as exc:
-            self._warn('names', f'/joint_states: {exc}; safe output')
+            self._error('names', f'/joint_states: {exc}; rejected: safe output')
             return False
         if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name):
-            self._warn('lengths', f'/joint_states: {len(msg.name)} names but '
-                       f'{len(msg.position)} positions and {len(msg.velocity)} velocities; '
-                       'expected equal lengths; safe output')
+            self._error('lengths', f'/joint_states: {len(msg.name)} names but '
+                        f'{len(msg.position)} positions and {len(msg.velocity)} velocities; '
+                        'expected equal lengths; rejected: safe output')
             return False
         self._positions[:] = np.take(msg.position, index)
         self._velocities[:] = np.take(msg.velocity, index)
         return True
+
+    def _non_finite(self, topic: str, field: str, names, values) -> str | None:
+        """'<topic> <field>[<joint>]=nan is not finite' for the first bad value, or None."""
+        for name, value in zip(names, values):
+            if not math.isfinite(value):
+                return f'{topic} {field}[{name}]={value} is not finite'
+        return None
+
+    def _wrench_problem(self, inputs: dict) -> str | None:
+        for name, topic in WRENCH_TOPICS.items():
+            wrench = inputs[name].wrench
+            for part in ('force', 'torque'):
+                vector = getattr(wrench, part)
+                for axis in 'xyz':
+                    value = getattr(vector, axis)
+                    if not math.isfinite(value):
+                        return f'{topic} wrench.{part}.{axis}={value} is not finite'
+        return None
 
     def _answer(self, inputs: dict) -> None:
         self._waiting_since = None
         joint_state = inputs['joint_states']
         if not self._read_joint_state(joint_state):
             self._publish_torques(self.controller.safe_output(None))
+            return
+        problem = (self._non_finite('/joint_states', 'position', JOINT_NAMES, self._positions)
+                   or self._non_finite('/joint_states', 'velocity', JOINT_NAMES,
+                                       self._velocities))
+        if problem:
+            self._reject('state', problem)
             return
         targets = inputs['targets']
         try:
@@ -202,8 +248,12 @@ class PostureControllerNode(Node):
                                  'positions')
             self._targets[:] = np.take(targets.position, index)
         except ValueError as exc:
-            self._warn('targets', f'/cpg/joint_targets: {exc}; safe output')
-            self._publish_torques(self.controller.safe_output(self._velocities))
+            self._reject('targets', f'/cpg/joint_targets: {exc}')
+            return
+        problem = self._non_finite('/cpg/joint_targets', 'position', CPG_JOINT_NAMES,
+                                   self._targets)
+        if problem:
+            self._reject('target_values', problem)
             return
         imu = inputs['imu']
         q, w = imu.orientation, imu.angular_velocity
@@ -211,8 +261,11 @@ class PostureControllerNode(Node):
             pitch = trunk_pitch_from_quaternion(q.x, q.y, q.z, q.w)
             pitch_rate = trunk_pitch_rate_from_gyro(q.x, q.y, q.z, q.w, w.x, w.y, w.z)
         except ValueError as exc:
-            self._warn('imu', f'/imu: {exc}; safe output')
-            self._publish_torques(self.controller.safe_output(self._velocities))
+            self._reject('imu', f'/imu: {exc}')
+            return
+        problem = self._wrench_problem(inputs)
+        if problem:
+            self._reject('wrench', problem)
             return
         torques = self.controller.compute(
             self._positions, self._velocities, self._targets, pitch, pitch_rate,
@@ -220,6 +273,11 @@ class PostureControllerNode(Node):
         if self.controller.last_fault:
             self._warn('fault', f'{self.controller.last_fault}')
         self._publish_torques(torques)
+
+    def _reject(self, key: str, problem: str) -> None:
+        """A malformed input of this tick: a throttled error, the safe output (damping)."""
+        self._error(key, f'{problem}; rejected: safe output (damping only)')
+        self._publish_torques(self.controller.safe_output(self._velocities))
 
     def _publish_safe(self, joint_state: JointState | None) -> None:
         if joint_state is not None and self._read_joint_state(joint_state):
