@@ -12,6 +12,13 @@ Modes (parameter `mode`): in sync, the joint state and both foot wrenches of one
 paired by stamp, so every run computes the same thing; in realtime, the newest wrenches are
 used.
 
+Bad input never reaches the CPG: a malformed joint state (a CPG joint missing or listed
+twice, unequal lengths, a NaN/inf angle or rate), a NaN/inf in a foot wrench or a stamp up to
+MAX_STEP_DT (1 s) before the last accepted one is rejected with a throttled error naming the
+field; the CPG is not advanced and the previous targets are re-sent. A stamp gap beyond
+MAX_STEP_DT either way (a stalled or restarted publisher) is not integrated: the new stamp
+becomes the time base, with a throttled warning.
+
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
 the tonic input, the feedback gains, the standing angles and the output gains and offsets
 can be changed while running (`ros2 param set`), the others need a restart (use a preset:

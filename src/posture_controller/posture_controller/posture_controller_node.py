@@ -13,8 +13,14 @@ Modes (parameter `mode`):
 - realtime: each joint state is answered with the newest other inputs; any of them older
   than `input_timeout` (sim time, from the stamps) gives the safe output.
 
-The safe output is joint damping only (see PostureController.safe_output); every
-fault is logged with a throttled warning and no NaN ever reaches the command.
+In sync mode the wait starts with the first copy of a new stamp; the copies the simulator
+re-publishes while it waits for an answer do not restart it.
+
+The safe output is joint damping only (see PostureController.safe_output). A malformed input
+(joint state lacking a joint, unequal lengths, NaN/inf values, a stamp before the previous
+one; CPG targets likewise; a zero, non-finite or non-unit IMU quaternion; a NaN/inf wrench
+field) is rejected with a throttled error naming the field and answered with the safe output;
+stalls are warned about (throttled); no NaN ever reaches the command.
 """
 from __future__ import annotations
 
