@@ -57,7 +57,7 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 4
+SEARCH_SPACE_VERSION = 5
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -150,6 +150,10 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
                     'per-step gain of the ground-pitch estimate that tilts the ankle targets '
                     'to the slope (posture_controller.controller.GroundPitchEstimate); 0 is '
                     'the thesis\' level sole (eq. 5.11). Added in search space v4.'),
+    SearchParameter('slope_lean_gain', 0.0, 1.5, False,
+                    'trunk lean into the slope per rad of the ground-pitch estimate; 0 is the '
+                    'thesis\' upright trunk. A v4 study stalled at the foot of the 10 deg '
+                    'upslope with the trunk upright. Added in search space v5.'),
 )
 """The searched numbers. Fixed instead (FIXED_CPG): tonic_input u0 = 1, because the Matsuoka
 network is scale-invariant (u0 -> c u0 scales every state, so amplitude ~ u0 and frequency does
@@ -167,7 +171,8 @@ _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_h
                'output_offset_knee', 'feedback_hip_position_gain', 'feedback_hip_velocity_gain',
                'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
 _CONTROLLER_DIRECT = ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
-                      'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation')
+                      'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
+                      'slope_lean_gain')
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures the network shape's frequency and amplitudes."""

@@ -135,7 +135,8 @@ class PostureController:
         use the swing law.
       * with ``ground_pitch_adaptation`` > 0, every ankle target is offset by the
         :class:`GroundPitchEstimate` (the sole parallel to the learnt slope instead of level;
-        not in the thesis).
+        not in the thesis), and with ``slope_lean_gain`` > 0 the trunk term holds the trunk
+        at ``-slope_lean_gain * ground_pitch`` instead of upright (leaning into the slope).
     - Hip and ankle roll on both legs, always: lateral PD eq. 5.13-5.14.
     - Every torque saturated to its per-joint limit (:attr:`torque_limits`).
 
@@ -319,12 +320,13 @@ class PostureController:
         else:
             left_share = 1.0 if left_stance else 0.0
             right_share = 1.0 if right_stance else 0.0
-        trunk_torque = ankle_trunk_torque(trunk_pitch, trunk_pitch_rate,
-                                          p.ankle_trunk_kp, p.ankle_trunk_kd)
         ground = self._ground.update(
             left_stance, right_stance,
             foot_pitch(trunk_pitch, q[L_HIP_PITCH], q[L_KNEE], q[L_ANKLE_PITCH]),
             foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
+        # The trunk term holds the trunk upright (eq. 5.10), or leaning into the slope.
+        trunk_torque = ankle_trunk_torque(trunk_pitch + p.slope_lean_gain * ground,
+                                          trunk_pitch_rate, p.ankle_trunk_kp, p.ankle_trunk_kd)
         out[L_ANKLE_PITCH] = saturate(ankle_joint_torque(
             q[L_ANKLE_PITCH], dq[L_ANKLE_PITCH], trunk_pitch, q[L_HIP_PITCH], q[L_KNEE],
             p.ankle_kp, p.ankle_kd, ground) + left_share * trunk_torque, limit[L_ANKLE_PITCH])

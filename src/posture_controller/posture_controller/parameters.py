@@ -56,6 +56,10 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
                   'mean world pitch over a single-support phase that the estimate closes at '
                   'the end of the phase; the ankle targets put the sole at the estimate. '
                   '0 keeps the sole level (eq. 5.11), 1 follows the last step'),
+    ParameterSpec('slope_lean_gain', float, 0.0, 'rad/rad', 0.0, 2.0,
+                  'trunk pitch the ankle trunk term holds, per rad of the ground-pitch '
+                  'estimate, leaning into the slope: target -slope_lean_gain * ground_pitch '
+                  '(forward uphill, backward downhill); 0 holds the trunk upright (eq. 5.10)'),
     # Lateral PD (eq. 5.13-5.14, Table 5.3).
     ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
                   'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
@@ -143,6 +147,7 @@ class PostureControllerParams:
     ankle_trunk_kp: float = SPECS_BY_NAME['ankle_trunk_kp'].default
     ankle_trunk_kd: float = SPECS_BY_NAME['ankle_trunk_kd'].default
     ground_pitch_adaptation: float = SPECS_BY_NAME['ground_pitch_adaptation'].default
+    slope_lean_gain: float = SPECS_BY_NAME['slope_lean_gain'].default
     hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
     hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default
     ankle_roll_kp: float = SPECS_BY_NAME['ankle_roll_kp'].default

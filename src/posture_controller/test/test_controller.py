@@ -343,3 +343,22 @@ def test_with_adaptation_the_ankle_targets_follow_the_learnt_slope():
         min(50.0 * 0.17, controller.params.ankle_torque_limit))
     controller.reset()
     assert controller.ground_pitch == 0.0
+
+
+def test_slope_lean_gain_moves_the_trunk_target_into_the_slope():
+    params = PostureControllerParams(ground_pitch_adaptation=1.0, slope_lean_gain=0.5,
+                                     ankle_kp=0.0, ankle_kd=0.0)
+    controller = PostureController(params)
+    q = np.zeros(10)
+    q[INDEX['l_ankle_pitch']] = -0.2                  # left foot flat on an upslope
+    for _ in range(100):
+        controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
+    controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N)
+    assert controller.ground_pitch == pytest.approx(-0.2)
+    # Leaning forward by 0.5 * 0.2 = 0.1 rad is the new upright: no trunk torque there ...
+    leaning = controller.compute(q, np.zeros(10), np.zeros(4), 0.1, 0.0,
+                                 STANCE_N, SWING_N)
+    assert leaning[INDEX['l_ankle_pitch']] == pytest.approx(0.0)
+    # ... and an upright trunk is 0.1 rad behind it: toe-up torque pitches the body forward.
+    upright = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
+    assert upright[INDEX['l_ankle_pitch']] == pytest.approx(-params.ankle_trunk_kp * 0.1)
