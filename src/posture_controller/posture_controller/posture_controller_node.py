@@ -172,7 +172,6 @@ class PostureControllerNode(Node):
                 self._waiting_since = time.monotonic()
             return
         # realtime: answer now with the newest of everything else
-        tick = stamp_ns(msg.header.stamp)
         inputs = {name: self._pairing.latest(name) for name in INPUTS}
         stale = [name for name in INPUTS[1:]
                  if inputs[name] is None
