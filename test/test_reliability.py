@@ -732,7 +732,7 @@ def test_live_wrong_type_or_nan_is_rejected_and_the_old_value_kept(procs, ros_no
 
 # ----------------------------------------------------------------------------- stalls, restarts
 
-def start_loop(procs, duration=0.0, controller_args=(), tag=''):
+def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=()):
     """cpg_node, posture_controller_node and biped_sim_node in sync mode (no recorder)."""
     cpg = procs(f'cpg{tag}', node_cmd('cpg_generator', 'cpg_node'))
     controller = procs(f'controller{tag}', node_cmd('posture_controller',
@@ -740,7 +740,7 @@ def start_loop(procs, duration=0.0, controller_args=(), tag=''):
                                                     *controller_args))
     sim = procs(f'sim{tag}', node_cmd('biped_sim', 'biped_sim_node', '-p',
                                       f'duration:={duration}', '-p', 'progress_period:=0.5',
-                                      '-p', f'wait_for_topics:={LOOP_TOPICS}'))
+                                      '-p', f'wait_for_topics:={LOOP_TOPICS}', *sim_args))
     return cpg, controller, sim
 
 
@@ -795,17 +795,23 @@ def test_killed_cpg_gives_the_safe_output_and_the_sim_keeps_stepping(procs, ros_
                for v, lim in zip(m.data, CONTROLLER_LIMITS))
 
 
-def test_killed_cpg_with_default_timeouts_keeps_the_sim_stepping(procs, ros_node):
-    cpg, controller, sim = start_loop(procs)
+def test_killed_cpg_with_the_default_wait_keeps_the_sim_stepping(procs, ros_node):
+    """The controller's default sync_wait_timeout (1 s), the simulator re-publishing its
+    unanswered state every 0.5 s: a controller that restarted its wait on each re-published
+    copy would never answer (no tick at all; with both at 1 s, as scripts/walk runs them, it
+    answered only when its timer happened to beat the copy: 1 to 5 ticks in 15 s). Waiting
+    from the first copy of each stamp, it answers about once per 1.1 s (8 ticks in 15 s with
+    another job on both cores here)."""
+    cpg, controller, sim = start_loop(procs, sim_args=('-p', 'sync_timeout:=0.5'))
     listen = Listener(ros_node, ['/clock'])
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.3, 120), sim.text()[-2000:]
     os.kill(cpg.pid, signal.SIGKILL)
     sim_at_kill = listen.sim_time()
-    # a controller waiting 1 s per tick steps the simulator about once a second: some 14
-    # ticks in 15 s; ask for 10 (restarting the wait on each re-published copy gave 1 to 5)
-    spin_until(ros_node, lambda: listen.sim_time() >= sim_at_kill + 0.010, 15)
-    assert listen.sim_time() >= sim_at_kill + 0.010, \
+    spin_until(ros_node, lambda: listen.sim_time() >= sim_at_kill + 0.005, 15)
+    assert listen.sim_time() >= sim_at_kill + 0.005, \
         f'{round((listen.sim_time() - sim_at_kill) * 1000)} ticks in 15 s'
+    assert 'no command for' in sim.text()            # the simulator did re-publish
+    assert controller.alive() and sim.alive()
 
 
 # ----------------------------------------------------------------------------- blow-up
