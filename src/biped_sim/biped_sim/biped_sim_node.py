@@ -164,15 +164,18 @@ class BipedSimNode(Node):
         self._warned = {}
         self.done = False
 
-        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
+        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
+        # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_joints = self.create_publisher(JointState, '/joint_states', qos)
-        self.pub_imu = self.create_publisher(Imu, '/imu', qos)
-        self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
-        self.pub_right = self.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
-        self.pub_odom = self.create_publisher(Odometry, '/ground_truth/odom', qos)
-        self.pub_status = self.create_publisher(GaitStatus, '/gait/status', qos)
-        self.pub_clock = self.create_publisher(Clock, '/clock', qos)
+        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_joints = self.create_publisher(JointState, '/joint_states', pub_qos)
+        self.pub_imu = self.create_publisher(Imu, '/imu', pub_qos)
+        self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', pub_qos)
+        self.pub_right = self.create_publisher(WrenchStamped, '/right_foot/wrench', pub_qos)
+        self.pub_odom = self.create_publisher(Odometry, '/ground_truth/odom', pub_qos)
+        self.pub_status = self.create_publisher(GaitStatus, '/gait/status', pub_qos)
+        self.pub_clock = self.create_publisher(Clock, '/clock', pub_qos)
         self.create_subscription(Float64MultiArray, '/effort_controller/commands',
                                  self._on_command, qos)
         self.create_subscription(Wrench, '~/push', self._on_push, qos)

@@ -101,10 +101,13 @@ class CpgNode(Node):
         self._state_msg = CpgState(model=values['model'],
                                    oscillator_names=list(self.joint_names))
 
-        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
+        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
+        # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', qos)
-        self.pub_state = self.create_publisher(CpgState, '/cpg/state', qos)
+        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', pub_qos)
+        self.pub_state = self.create_publisher(CpgState, '/cpg/state', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),
                                  qos)
         self.create_subscription(WrenchStamped, '/left_foot/wrench',

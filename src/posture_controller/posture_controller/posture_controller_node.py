@@ -96,10 +96,13 @@ class PostureControllerNode(Node):
         self._last_state_ns = None
         self._warned = {}
 
-        # Depth 100: a recorder that falls up to 100 ticks behind still loses nothing.
+        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
+        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
+        # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         self.publisher = self.create_publisher(Float64MultiArray,
-                                               '/effort_controller/commands', qos)
+                                               '/effort_controller/commands', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
         self.create_subscription(JointState, '/cpg/joint_targets',
                                  self._on_input('targets'), qos)
