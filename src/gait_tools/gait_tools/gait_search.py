@@ -234,7 +234,8 @@ def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], 
     Raises NotOscillating when the shape does not oscillate or the scaling leaves the
     parameter ranges.
     """
-    missing = [p.name for p in SEARCH_SPACE if p.name not in values]
+    missing = [p.name for p in SEARCH_SPACE if p.name not in values
+               and p.name not in _CONTROLLER_DIRECT]
     if missing:
         raise ValueError(f'search point lacks {missing}')
     cpg = dict(FIXED_CPG)
@@ -277,7 +278,9 @@ def preset_overrides(values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
     Raises NotOscillating for a point whose CPG cannot oscillate.
     """
     cpg, _ = cpg_from_search_point(values)
-    controller = {name: float(values[name]) for name in _CONTROLLER_DIRECT}
+    # A controller key absent from `values` (a trial of an older search space that did not
+    # search it) keeps the base preset's value.
+    controller = {name: float(values[name]) for name in _CONTROLLER_DIRECT if name in values}
     return {CPG: cpg, CONTROLLER: controller}
 
 
@@ -730,6 +733,11 @@ def build_parser() -> argparse.ArgumentParser:
                         'this other study (same storage), clipped into the current ranges')
     parser.add_argument('--warm-start-trials', type=int, default=5)
     parser.add_argument('--out', default=None, help='write the best trial as this preset')
+    parser.add_argument('--trial', type=int, default=None, metavar='N',
+                        help='with --out: write trial N instead of the best (e.g. one chosen on '
+                        'held-out runs such as bench/walking_envelope.py)')
+    parser.add_argument('--note', default=None,
+                        help='with --out: a line for the preset header (e.g. why this trial)')
     parser.add_argument('--quiet', action='store_true', help='no per-trial progress lines')
     return parser
 
@@ -746,6 +754,8 @@ def _check_args(parser, args) -> list[str]:
         parser.error(f'--duration={args.duration} s out of range (0, 600]')
     if args.startup_trials < 0:
         parser.error(f'--startup-trials={args.startup_trials} must be >= 0')
+    if args.trial is not None and (args.out is None or args.trials != 0):
+        parser.error('--trial N writes a chosen trial: use it with --out and --trials 0')
     if args.scenarios is None:
         return None
     names = [n.strip() for n in args.scenarios.split(',') if n.strip()]
@@ -793,6 +803,11 @@ def main(argv=None) -> int:
     study = optuna.create_study(storage=storage, study_name=args.study, direction='maximize',
                                 load_if_exists=True)
     settings, conflicts = _settle_settings(args, scenarios, study.user_attrs)
+    if args.trials == 0 and 'search_space_version' in study.user_attrs:
+        # Only writing a preset: nothing is scored, so a study of an older search space is
+        # fine (its trials' missing controller keys keep the base's values).
+        conflicts = [c for c in conflicts if not c.startswith('search_space_version')]
+        settings['search_space_version'] = study.user_attrs['search_space_version']
     if conflicts:
         print(f'gait_search: error: study {args.study!r} was made with other settings ('
               f'{"; ".join(conflicts)}). Scores would not compare: use another --study.',
@@ -824,6 +839,7 @@ def main(argv=None) -> int:
         print(f'gait_search: warm start: {len(points)} points of study {args.warm_start!r} '
               'queued', file=sys.stderr)
     started = time.time()
+    interrupted = False
     if args.trials > 0:
         print(f'gait_search: study {args.study!r} in {args.storage}: {done_before} trials so far;'
               f' running {args.trials} more on {args.jobs} worker(s), sampler {args.sampler}, '
@@ -842,7 +858,7 @@ def main(argv=None) -> int:
         except KeyboardInterrupt:
             print('\ngait_search: interrupted; finished trials are in the study',
                   file=sys.stderr)
-            return 130
+            interrupted = True
     elapsed = time.time() - started
     study = optuna.load_study(study_name=args.study, storage=make_storage(args.storage))
     command = 'gait_search ' + ' '.join(shlex.quote(a) for a in
@@ -852,7 +868,10 @@ def main(argv=None) -> int:
         record_run(study, {'command': command, 'seed': args.seed, 'jobs': args.jobs,
                            'sampler': args.sampler, 'trials': new_trials,
                            'wall_s': round(elapsed, 1), 'finished': _now(),
-                           'warm_start': args.warm_start if done_before == 0 else None})
+                           'warm_start': args.warm_start if done_before == 0 else None,
+                           **({'note': 'interrupted (Ctrl-C)'} if interrupted else {})})
+    if interrupted:
+        return 130
     complete = [t for t in study.trials if t.value is not None]
     print(f'gait_search: {new_trials} trials in {elapsed:.0f} s; the study has '
           f'{len(complete)} complete trials', file=sys.stderr)
@@ -860,12 +879,20 @@ def main(argv=None) -> int:
         print('gait_search: no complete trial yet; nothing to write', file=sys.stderr)
         return 1 if args.out else 0
     best = study.best_trial
+    if args.trial is not None:
+        chosen = [t for t in complete if t.number == args.trial]
+        if not chosen:
+            print(f'gait_search: error: --trial {args.trial}: no complete trial with that number '
+                  f'in study {args.study!r}', file=sys.stderr)
+            return 2
+        best = chosen[0]
     if 'not_oscillating' in best.user_attrs:
         print(f'gait_search: no trial with an oscillating CPG yet (best trial {best.number}: '
               f"{best.user_attrs['not_oscillating']}); nothing to write", file=sys.stderr)
         return 1 if args.out else 0
     rollouts = best.user_attrs.get('rollouts', {})
-    summary = [f'best trial {best.number}: score {best.value:+.4f}'] + _describe_rollouts(rollouts)
+    which = 'best trial' if args.trial is None else 'trial'
+    summary = [f'{which} {best.number}: score {best.value:+.4f}'] + _describe_rollouts(rollouts)
     print('\n'.join(summary))
     if args.out:
         name = Path(args.out).name
@@ -878,15 +905,16 @@ def main(argv=None) -> int:
             "by the search, the others are the base's.",
             f'Objective: mean of the rollout scores (gait_tools.gait_search.rollout_score) over '
             f'{", ".join(scenarios)}, {args.duration:g} s each.',
-            f'Best trial {best.number} of study {args.study!r} ({len(complete)} complete trials), '
-            f'score {best.value:+.4f}; its rollouts:',
+            f'{which.capitalize()} {best.number} of study {args.study!r} ({len(complete)} '
+            f'complete trials; the best scores {study.best_value:+.4f}), score '
+            f'{best.value:+.4f}; its rollouts:',
         ] + _describe_rollouts(rollouts) + [
             f'Isolated CPG (no feedback): {best.params["cpg_frequency_hz"]:.3f} Hz, hip target '
             f'+-{best.params["hip_amplitude_rad"]:.3f} rad, knee +-'
             f'{abs(best.params["knee_amplitude_rad"]):.3f} rad (before the joint limits).',
             'How it was found (search runs, oldest first; warm starts seed a new study with the '
             "previous study's best points):",
-        ] + _describe_runs(storage, args.study)
+        ] + _describe_runs(storage, args.study) + ([f'Note: {args.note}'] if args.note else [])
         write_preset(args.out, base, best.params, header)
         print(f'gait_search: wrote {args.out}', file=sys.stderr)
     return 0

@@ -140,3 +140,23 @@ def test_bad_arguments_are_refused():
         gait_search.main(['--scenarios', 'level,moon'])
     with pytest.raises(SystemExit):
         gait_search.main(['--jobs', '0'])
+
+
+def test_a_chosen_trial_is_written_with_a_note(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'pick']) == 0
+    study = optuna.load_study(study_name='pick', storage=storage)
+    chosen = min((t for t in study.trials if t.value is not None
+                  and 'not_oscillating' not in t.user_attrs), key=lambda t: t.value)
+    out = tmp_path / 'chosen.yaml'
+    args = ['--trials', '0', '--storage', storage, '--study', 'pick', '--out', str(out)]
+    assert gait_search.main(args + ['--trial', str(chosen.number),
+                                    '--note', 'picked on held-out runs']) == 0
+    text = out.read_text()
+    assert f'Trial {chosen.number} of study' in text and 'Note: picked on held-out runs' in text
+    assert load_preset(str(out))['cpg_node']['tau_membrane'] == \
+        preset_overrides(chosen.params)['cpg_node']['tau_membrane']
+    assert gait_search.main(args + ['--trial', '999']) == 2
+    with pytest.raises(SystemExit):   # --trial needs --trials 0
+        gait_search.main(['--trial', '1', '--out', str(out)])
