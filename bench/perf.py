@@ -133,16 +133,34 @@ def bag_timing(bag, skip_s=1.0):
             targets.setdefault(stamp, recv)
         else:
             commands.append(recv)
-    stamps = np.array([s for s, _ in states])
-    recvs = np.array([r for _, r in states], dtype=float)
+    # One row per tick: the first receive of each stamp (a state re-sent after a sync timeout
+    # is not a new tick). Commands carry no stamp: the one answering tick k is the first
+    # received after tick k's targets (after its state, for ticks without targets).
+    first = {}
+    for stamp, recv in states:
+        first.setdefault(stamp, recv)
+    stamps = np.array(sorted(first), dtype=np.int64)
+    recvs = np.array([first[s] for s in stamps], dtype=float)
     keep = stamps >= skip_s * 1e9
     rtf = (stamps[keep][-1] - stamps[keep][0]) / (recvs[keep][-1] - recvs[keep][0])
     ticks_per_s = (keep.sum() - 1) / ((recvs[keep][-1] - recvs[keep][0]) * 1e-9)
-    n = min(len(states) - 1, len(commands))
-    hop1 = [targets[stamps[k]] - recvs[k] for k in range(n) if stamps[k] in targets]
-    hop2 = [commands[k] - targets[stamps[k]] for k in range(n) if stamps[k] in targets]
-    hop3 = [recvs[k + 1] - commands[k] for k in range(n)]
-    late = sum(1 for k in range(n) if commands[k] > recvs[k + 1]) / max(1, n)
+    commands = np.sort(np.array(commands, dtype=float))
+    hop1, hop2, hop3, late, periods = [], [], [], 0, 0
+    for k in range(len(stamps) - 1):
+        if not keep[k]:
+            continue  # start-up: excluded like the RTF
+        target = targets.get(int(stamps[k]))
+        after = recvs[k] if target is None else target
+        j = np.searchsorted(commands, after)
+        if j == len(commands):
+            break
+        periods += 1
+        late += commands[j] > recvs[k + 1]
+        if target is not None:
+            hop1.append(target - recvs[k])
+            hop2.append(commands[j] - target)
+        hop3.append(recvs[k + 1] - commands[j])
+    late = float(late) / max(1, periods)
 
     def pct(values):
         values = np.asarray(values, dtype=float) * 1e-3
@@ -191,7 +209,10 @@ def main(argv=None) -> int:
             p50, p99 = timing[hop]
             row(f'   latency {hop.replace("_", " ")} p50 / p99 [us]', f'{p50:.0f} / {p99:.0f}')
         for name, percent in sorted(cpu.items()):
-            row(f'   CPU {name} [%]', f'{percent:.0f}')
+            per_tick = 1e3 * percent / 100.0 / timing['ticks_per_s']
+            row(f'   CPU {name} [%] / [ms per tick]', f'{percent:.0f} / {per_tick:.2f}')
+        total = sum(cpu.values()) / 100.0 / timing['ticks_per_s'] * 1e3
+        row('   CPU of all processes per tick [ms] (2 cores: RTF <= 2 / this)', f'{total:.2f}')
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime')
         rt = bag_timing(Path(tmp) / 'rt' / 'bag')
         row(f'4. realtime {args.realtime_seconds:g} s: loop rate [ticks/s]',
