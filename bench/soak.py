@@ -24,8 +24,8 @@ seconds, with the sim time from the simulator's progress lines. Then it prints:
 
 The preset: `default` when cpg_generator's config/default.yaml exists, else `thesis` (said so
 on stderr), unless --preset is given. Discovery stays on this machine
-(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) in a domain of this run's own (--domain-id, default
-from the process id). The run folder (the bag is about 2.9 MB per second of sim time) is a
+(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) in a domain of this run's own (--domain-id, default:
+the one scripts/walk claims). The run folder (the bag is about 2.9 MB per second of sim time) is a
 temporary folder, removed at the end of a passing run unless --out or --keep is given.
 
 Exit status: 0 when the run completed and every criterion held; 1 when a criterion failed or
@@ -281,8 +281,10 @@ def main(argv=None) -> int:
     preset = args.preset or default_preset()
     env = dict(os.environ)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env['ROS_DOMAIN_ID'] = str(args.domain_id if args.domain_id is not None
-                               else 60 + os.getpid() % 40)
+    if args.domain_id is not None:
+        env['ROS_DOMAIN_ID'] = str(args.domain_id)
+    else:
+        env.pop('ROS_DOMAIN_ID', None)  # scripts/walk claims a free one (scripts/domain.sh)
     temporary = args.out is None
     base = Path(tempfile.mkdtemp(prefix='soak-')) if temporary else None
     out = base / 'run' if temporary else args.out

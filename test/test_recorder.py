@@ -18,7 +18,9 @@ PUBLISHER = textwrap.dedent("""
     min_subscribers = int(sys.argv[2]) if len(sys.argv) > 2 else 1
     rclpy.init()
     node = rclpy.create_node('bag_test_publisher')
-    qos = QoSProfile(depth=100)
+    # as deep as the burst (the nodes' publishers keep 1000): a reliable writer drops what
+    # falls out of its history before a busy recorder has acknowledged it
+    qos = QoSProfile(depth=max(n, 100))
     cpg = node.create_publisher(CpgState, '/cpg/state', qos)
     joints = node.create_publisher(JointState, '/joint_states', qos)
     deadline = time.monotonic() + 20
