@@ -1,11 +1,9 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's EventsExecutor (``rclpy.experimental``), one instance reused for the whole run. It
-takes each message as an event instead of rebuilding a wait set per callback, which is most
-of a message's cost with the default SingleThreadedExecutor (measured here: a JointState
-ping-pong between two processes takes 226 us per round trip with it, 1200 us with the
-default executor). An early try with rclpy's own signal handlers seemed not to deliver
-subscriptions in sync mode; with the stop flag below both executors run the same graph.
+rclpy's default single-threaded executor, one instance reused for the whole run. The
+experimental EventsExecutor has a lower per-message overhead, but with it the nodes here
+neither received their subscriptions in sync mode nor stopped on SIGINT/SIGTERM (seen with
+rclpy 7.1.6), so it is not used.
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
@@ -30,8 +28,7 @@ import sys
 from collections.abc import Callable
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from node_support.parameters import ParameterError
@@ -66,7 +63,7 @@ def install_stop_handlers() -> StopRequest:
 def spin(node, until: Callable[[], bool] | None = None, stop: StopRequest | None = None
          ) -> None:
     """Process `node`'s callbacks until rclpy shuts down, `stop` is set or `until()` is true."""
-    executor = EventsExecutor(context=node.context)
+    executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     try:
         while rclpy.ok(context=node.context) and not stop \
