@@ -1,9 +1,12 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
 rclpy's default single-threaded executor, one instance reused for the whole run. The
-experimental EventsExecutor has a lower per-message overhead, but with it the nodes here
-neither received their subscriptions in sync mode nor stopped on SIGINT/SIGTERM (seen with
-rclpy 7.1.6), so it is not used.
+experimental EventsExecutor has a much lower per-message overhead (measured here: the sync
+graph at 0.56 x real time against about 0.25 x, a JointState round trip between two processes
+226 us against 1200 us), but with it the loop sometimes never starts: in 1 of 5 runs of
+test_killed_controller_restarts_and_the_run_completes, and in 2 of 3 full-suite runs (one graph
+test each), the simulator never saw the graph ready within 120 s; 6 of 6 passed with this
+executor (rclpy 7.1.6, 2026-12-13). So it is not used until that is understood.
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
