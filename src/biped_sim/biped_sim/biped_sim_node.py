@@ -168,7 +168,7 @@ class BipedSimNode(Node):
         # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
         # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_joints = self.create_publisher(JointState, '/joint_states', pub_qos)
         self.pub_imu = self.create_publisher(Imu, '/imu', pub_qos)
         self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', pub_qos)

@@ -105,7 +105,7 @@ class CpgNode(Node):
         # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
         # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', pub_qos)
         self.pub_state = self.create_publisher(CpgState, '/cpg/state', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),

@@ -10,7 +10,7 @@ Parameters:
   topics (string[]): topics to record; default: every topic of the walking graph.
   storage (string): 'mcap' (default) or 'sqlite3'.
   queue_depth (int, [1, 100000]): history depth of each reliable subscription (default
-    1000): how many messages may wait while the recorder catches up before any is dropped.
+    10000): how many messages may wait while the recorder catches up before any is dropped.
 All four are read once at start-up, so they are read-only: `ros2 param set` is refused. A bad
 start-up value exits with status 2 and one line naming the parameter, the value and what is
 allowed; SIGINT or SIGTERM finalise the bag and exit with status 0.
@@ -32,7 +32,7 @@ PARAMETER_SPECS = (
     Spec('output', str, '', '', 'bag folder to create (must not exist)'),
     Spec('topics', list, list(GRAPH_TOPICS), '', 'topics to record', item=str),
     Spec('storage', str, 'mcap', '', 'bag storage format', choices=('mcap', 'sqlite3')),
-    Spec('queue_depth', int, 1000, 'messages', 'history depth per subscription', 1, 100000),
+    Spec('queue_depth', int, 10000, 'messages', 'history depth per subscription', 1, 100000),
 )
 
 

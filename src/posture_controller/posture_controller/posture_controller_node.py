@@ -100,7 +100,7 @@ class PostureControllerNode(Node):
         # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
         # some 6 % of a 10 s walk here). Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.publisher = self.create_publisher(Float64MultiArray,
                                                '/effort_controller/commands', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
