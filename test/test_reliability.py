@@ -697,13 +697,14 @@ def test_sim_refuses_run_time_parameter_changes(procs, ros_node):
 
 def test_recorder_refuses_bad_run_time_values(procs, ros_node, tmp_path):
     recorder = procs('recorder', node_cmd('gait_tools', 'recorder_node', '-p',
-                                          f'output:={tmp_path / "bag"}'))
+                                          f'output:={tmp_path / "bag"}', '-p',
+                                          'queue_depth:=1234'))
     assert spin_until(ros_node, lambda: 'recording' in recorder.text(), 60)
     for name, value in (('queue_depth', 0), ('queue_depth', 'many'), ('storage', 7)):
         result = set_parameters(ros_node, 'recorder_node', [Parameter(name, value=value)],
                                 timeout=30)[0]
         assert not result.successful and result.reason, (name, value)
-    assert get_parameter(ros_node, 'recorder_node', 'queue_depth', timeout=30) == 1000
+    assert get_parameter(ros_node, 'recorder_node', 'queue_depth', timeout=30) == 1234
 
 
 def test_recorder_refuses_changes_to_start_up_only_parameters(procs, ros_node, tmp_path):
