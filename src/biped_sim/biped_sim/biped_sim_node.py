@@ -50,8 +50,8 @@ from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
 from node_support.executor import run_node
+from node_support.throttle import ThrottledLog
 
-THROTTLE_S = 2.0
 
 
 Spec = functools.partial(spec_params.Spec, runtime_changeable=False)
@@ -161,7 +161,7 @@ class BipedSimNode(Node):
         self._started = False
         self._push_pending = None
         self._fall_logged = False
-        self._warned = {}
+        self._log = ThrottledLog(self.get_logger())
         self.done = False
 
         # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
@@ -315,15 +315,15 @@ class BipedSimNode(Node):
     def _on_command(self, msg: Float64MultiArray) -> None:
         data = msg.data
         if len(data) != self._n_commands:
-            self._warn('length', f'/effort_controller/commands has {len(data)} values, '
-                       f'expected {self._n_commands} in the order {list(self.p["joints"])}; '
-                       'not applied', error=True)
+            self._log.error('length', f'/effort_controller/commands has {len(data)} values, '
+                            f'expected {self._n_commands} in the order {list(self.p["joints"])}; '
+                            'not applied')
             return
         values = np.asarray(data, dtype=float)[self._command_index]
         if not np.isfinite(values).all():
             bad = [j for j, v in zip(JOINT_NAMES, values) if not math.isfinite(v)]
-            self._warn('nan', f'/effort_controller/commands has non-finite values for {bad}; '
-                       'not applied', error=True)
+            self._log.error('nan', f'/effort_controller/commands has non-finite values for '
+                            f'{bad}; not applied')
             return
         self._torques[:] = values
         self._have_command = True
@@ -349,8 +349,8 @@ class BipedSimNode(Node):
             return
         waited = time.monotonic() - max(self._last_publish_wall, self._last_command_wall)
         if waited > self.sync_timeout:
-            self._warn('timeout', f'no command for {waited:.2f} s after the state of t = '
-                       f'{self.now_ns * 1e-9:.3f} s; waiting, state re-published')
+            self._log.warning('timeout', f'no command for {waited:.2f} s after the state of t = '
+                              f'{self.now_ns * 1e-9:.3f} s; waiting, state re-published')
             self._publish_state()
 
     def _realtime_tick(self) -> None:
@@ -364,8 +364,8 @@ class BipedSimNode(Node):
         for _ in range(max(0, behind)):
             if time.monotonic() - self._last_command_wall > self.command_timeout:
                 if self._have_command:
-                    self._warn('timeout', f'no command for more than {self.command_timeout} s;'
-                               ' applying zero torque')
+                    self._log.warning('timeout', f'no command for more than '
+                                      f'{self.command_timeout} s; applying zero torque')
                 self._torques[:] = 0.0
             self._step()
             self._steps_done += 1
@@ -408,23 +408,13 @@ class BipedSimNode(Node):
         f, m = msg.force, msg.torque
         values = [f.x, f.y, f.z, m.x, m.y, m.z]
         if not all(math.isfinite(v) for v in values):
-            self._warn('push', f'~/push has non-finite values {values}; ignored', error=True)
+            self._log.error('push', f'~/push has non-finite values {values}; ignored')
             return
         self._push_pending = (values[:3], values[3:])
         self.get_logger().info(f'push {values[:3]} N, {values[3:]} N m for '
                                f"{self.p['push_duration']} s")
 
     # ------------------------------------------------------------------ misc
-    def _warn(self, key: str, text: str, error: bool = False) -> None:
-        now = time.monotonic()
-        if now - self._warned.get(key, -math.inf) >= THROTTLE_S:
-            self._warned[key] = now
-            # rclpy refuses one call site that logs at two severities: keep two call sites.
-            if error:
-                self.get_logger().error(text)
-            else:
-                self.get_logger().warning(text)
-
     def _open_viewer(self) -> None:
         try:
             import mujoco.viewer

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import math
 import sys
-import time
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
@@ -44,10 +43,10 @@ from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
+from node_support.throttle import ThrottledLog
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
-THROTTLE_S = 2.0
 
 #: The node's own parameters (the CPG's are cpg_generator.params.PARAMETER_SPECS).
 NODE_SPECS = (
@@ -96,7 +95,7 @@ class CpgNode(Node):
         self._index = None
         self._last_stamp_ns = None
         self._stance = (False, False)   # of the last accepted tick, re-sent with its targets
-        self._warned = {}
+        self._log = ThrottledLog(self.get_logger())
         self._targets_msg = JointState(name=list(self.joint_names))
         self._state_msg = CpgState(model=values['model'],
                                    oscillator_names=list(self.joint_names))
@@ -126,22 +125,6 @@ class CpgNode(Node):
     def _apply(self, name, value) -> None:
         self.cpg.set_parameter(name, value)
         self.get_logger().info(f'{name} set to {value}')
-
-    def _throttled(self, key: str) -> bool:
-        """True at most once per THROTTLE_S wall-clock seconds per kind of message."""
-        now = time.monotonic()
-        if now - self._warned.get(key, -math.inf) < THROTTLE_S:
-            return False
-        self._warned[key] = now
-        return True
-
-    def _error(self, key: str, text: str) -> None:
-        if self._throttled(key):
-            self.get_logger().error(text)
-
-    def _warn(self, key: str, text: str) -> None:
-        if self._throttled(key):
-            self.get_logger().warning(text)
 
     def _on_input(self, name: str):
         pairing = self._pairing
@@ -206,21 +189,23 @@ class CpgNode(Node):
                 raise ValueError(f'/joint_states header.stamp went backwards by {-dt:.6f} s '
                                  f'(t = {t_ns * 1e-9:.6f} s)')
         except ValueError as exc:
-            self._error('input', f'{exc}; rejected: CPG not advanced, previous targets re-sent')
+            self._log.error('input', f'{exc}; rejected: CPG not advanced, previous targets '
+                            're-sent')
             self._publish(joint_state.header.stamp, *stance)
             return
         if abs(dt) > MAX_STEP_DT:
             # a stalled or restarted publisher, or a corrupt stamp: nothing to integrate
-            self._warn('gap', f'/joint_states header.stamp jumped by {dt:+.3f} s (more than '
-                       f'{MAX_STEP_DT:g} s): the CPG is not integrated over the gap; its '
-                       f'time base is now t = {t_ns * 1e-9:.6f} s')
+            self._log.warning('gap', f'/joint_states header.stamp jumped by {dt:+.3f} s (more '
+                              f'than {MAX_STEP_DT:g} s): the CPG is not integrated over the '
+                              f'gap; its time base is now t = {t_ns * 1e-9:.6f} s')
             dt = 0.0
         stance = (leg_in_stance(force_left, self.stance_force),
                   leg_in_stance(force_right, self.stance_force))
         try:
             self.cpg.step(dt, angles, rates, *stance)
         except ValueError as exc:   # the core's own checks; nothing above should reach it
-            self._error('input', f'{exc}; rejected: CPG not advanced, previous targets re-sent')
+            self._log.error('input', f'{exc}; rejected: CPG not advanced, previous targets '
+                            're-sent')
             self._publish(joint_state.header.stamp, *self._stance)
             return
         except CpgDivergedError as exc:

@@ -38,6 +38,7 @@ from std_msgs.msg import Float64MultiArray
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
+from node_support.throttle import ThrottledLog
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
                                 trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
@@ -45,7 +46,6 @@ from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, J
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
-THROTTLE_S = 2.0
 
 #: The node's own parameters (the control law's are posture_controller.PARAMETER_SPECS).
 NODE_SPECS = (
@@ -94,7 +94,7 @@ class PostureControllerNode(Node):
         self._pairing = StampPairing(INPUTS, primary='joint_states')
         self._waiting_since = None
         self._last_state_ns = None
-        self._warned = {}
+        self._log = ThrottledLog(self.get_logger())
 
         # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
         # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
@@ -127,24 +127,6 @@ class PostureControllerNode(Node):
 
     # -------------------------------------------------------------- inputs
 
-    def _throttled(self, key: str) -> bool:
-        """True at most once per THROTTLE_S wall-clock seconds per kind of message."""
-        now = time.monotonic()
-        if now - self._warned.get(key, -math.inf) < THROTTLE_S:
-            return False
-        self._warned[key] = now
-        return True
-
-    def _warn(self, key: str, text: str) -> None:
-        """A warning (a stall, a timeout) at most every THROTTLE_S seconds per kind."""
-        if self._throttled(key):
-            self.get_logger().warning(text)
-
-    def _error(self, key: str, text: str) -> None:
-        """An error (a rejected message) at most every THROTTLE_S seconds per kind."""
-        if self._throttled(key):
-            self.get_logger().error(text)
-
     def _on_input(self, name: str):
         pairing = self._pairing
 
@@ -159,9 +141,9 @@ class PostureControllerNode(Node):
         if previous is not None and tick < previous:
             # rejected; the next state is compared with this one, so a restarted simulator
             # (stamps from 0 again) costs one tick of safe output, not the rest of the run
-            self._error('stamp', f'/joint_states header.stamp went backwards by '
-                        f'{(previous - tick) * 1e-9:.6f} s (t = {tick * 1e-9:.6f} s); '
-                        'rejected: safe output')
+            self._log.error('stamp', f'/joint_states header.stamp went backwards by '
+                            f'{(previous - tick) * 1e-9:.6f} s (t = {tick * 1e-9:.6f} s); '
+                            'rejected: safe output')
             self._publish_safe(msg)
             return
         ready = self._pairing.put('joint_states', tick, msg)
@@ -180,8 +162,9 @@ class PostureControllerNode(Node):
                  if inputs[name] is None
                  or tick - self._pairing.stamp(name) > self.input_timeout_ns]
         if stale:
-            self._warn('stale', f'inputs missing or older than {self.input_timeout_ns * 1e-9:g}'
-                       f' s: {stale}; safe output (damping only)')
+            self._log.warning('stale', f'inputs missing or older than '
+                              f'{self.input_timeout_ns * 1e-9:g} s: {stale}; safe output '
+                              '(damping only)')
             self._publish_safe(msg)
             return
         self._answer(inputs)
@@ -192,8 +175,8 @@ class PostureControllerNode(Node):
             return
         if time.monotonic() - self._waiting_since < self.sync_wait_timeout:
             return
-        self._warn('sync', f'no complete tick for {self.sync_wait_timeout:g} s; missing '
-                   f'{self._pairing.missing()}; answering with the safe output')
+        self._log.warning('sync', f'no complete tick for {self.sync_wait_timeout:g} s; missing '
+                          f'{self._pairing.missing()}; answering with the safe output')
         self._waiting_since = None
         self._pairing.skip()
         self._publish_safe(self._pairing.latest('joint_states'))
@@ -207,12 +190,12 @@ class PostureControllerNode(Node):
         try:
             index = self._state_index.lookup(msg.name)
         except ValueError as exc:
-            self._error('names', f'/joint_states: {exc}; rejected: safe output')
+            self._log.error('names', f'/joint_states: {exc}; rejected: safe output')
             return False
         if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name):
-            self._error('lengths', f'/joint_states: {len(msg.name)} names but '
-                        f'{len(msg.position)} positions and {len(msg.velocity)} velocities; '
-                        'expected equal lengths; rejected: safe output')
+            self._log.error('lengths', f'/joint_states: {len(msg.name)} names but '
+                            f'{len(msg.position)} positions and {len(msg.velocity)} velocities; '
+                            'expected equal lengths; rejected: safe output')
             return False
         self._positions[:] = np.take(msg.position, index)
         self._velocities[:] = np.take(msg.velocity, index)
@@ -279,12 +262,12 @@ class PostureControllerNode(Node):
             self._positions, self._velocities, self._targets, pitch, pitch_rate,
             inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z)
         if self.controller.last_fault:
-            self._warn('fault', f'{self.controller.last_fault}')
+            self._log.warning('fault', f'{self.controller.last_fault}')
         self._publish_torques(torques)
 
     def _reject(self, key: str, problem: str) -> None:
         """A malformed input of this tick: a throttled error, the safe output (damping)."""
-        self._error(key, f'{problem}; rejected: safe output (damping only)')
+        self._log.error(key, f'{problem}; rejected: safe output (damping only)')
         self._publish_torques(self.controller.safe_output(self._velocities))
 
     def _publish_safe(self, joint_state: JointState | None) -> None:
