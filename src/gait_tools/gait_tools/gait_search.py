@@ -57,7 +57,7 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 5
+SEARCH_SPACE_VERSION = 6
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -154,6 +154,15 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
                     'trunk lean into the slope per rad of the ground-pitch estimate; 0 is the '
                     'thesis\' upright trunk. A v4 study stalled at the foot of the 10 deg '
                     'upslope with the trunk upright. Added in search space v5.'),
+    SearchParameter('uphill_hip_flexion_gain', 0.0, 2.0, False,
+                    'hip target shift towards flexion per rad of upslope in the ground-pitch '
+                    'estimate (posture_controller.laws.uphill_flexion_targets); 0 is the '
+                    'thesis. Every v4/v5 trial stepped in place at the foot of the 10 deg '
+                    'upslope; by hand, 1 rad/rad (with the knee gain 1) climbed it at 0.09 m/s. '
+                    'Added in search space v6.'),
+    SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
+                    'knee target shift towards flexion per rad of upslope (see the hip gain); '
+                    '0 is the thesis. Added in search space v6.'),
 )
 """The searched numbers. Fixed instead (FIXED_CPG): tonic_input u0 = 1, because the Matsuoka
 network is scale-invariant (u0 -> c u0 scales every state, so amplitude ~ u0 and frequency does
@@ -172,7 +181,7 @@ _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_h
                'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
 _CONTROLLER_DIRECT = ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
                       'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
-                      'slope_lean_gain')
+                      'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain')
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures the network shape's frequency and amplitudes."""

@@ -20,7 +20,7 @@ from .joints import (
 )
 from .laws import (
     DOUBLE_SUPPORT_TRUNK_SHARE, ankle_joint_torque, ankle_trunk_torque, clamp, foot_pitch,
-    hip_pitch_torque, knee_torque, lateral_pd_torque, saturate,
+    hip_pitch_torque, knee_torque, lateral_pd_torque, saturate, uphill_flexion_targets,
 )
 from .parameters import SPECS_BY_NAME, PostureControllerParams
 from .stance import StanceDetector
@@ -137,6 +137,9 @@ class PostureController:
         :class:`GroundPitchEstimate` (the sole parallel to the learnt slope instead of level;
         not in the thesis), and with ``slope_lean_gain`` > 0 the trunk term holds the trunk
         at ``-slope_lean_gain * ground_pitch`` instead of upright (leaning into the slope).
+      * on an upslope of the estimate, ``uphill_hip_flexion_gain`` and
+        ``uphill_knee_flexion_gain`` > 0 bend the hip and knee targets further
+        (:func:`posture_controller.laws.uphill_flexion_targets`; not in the thesis).
     - Hip and ankle roll on both legs, always: lateral PD eq. 5.13-5.14.
     - Every torque saturated to its per-joint limit (:attr:`torque_limits`).
 
@@ -300,18 +303,31 @@ class PostureController:
         limit = self._torque_limits
         out = self._torques
 
-        # Hip and knee pitch: eq. 5.4-5.7 with the limits of section 5.5.5.
+        # The ground-pitch estimate (learnt at the end of each single-support phase).
+        ground = self._ground.update(
+            left_stance, right_stance,
+            foot_pitch(trunk_pitch, q[L_HIP_PITCH], q[L_KNEE], q[L_ANKLE_PITCH]),
+            foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
+
+        # Hip and knee pitch: eq. 5.4-5.7 with the limits of section 5.5.5, the targets bent
+        # further on an upslope (uphill_*_flexion_gain; 0 = the CPG targets).
+        l_hip, l_knee = uphill_flexion_targets(target[CPG_L_HIP], target[CPG_L_KNEE], ground,
+                                               p.uphill_hip_flexion_gain,
+                                               p.uphill_knee_flexion_gain)
+        r_hip, r_knee = uphill_flexion_targets(target[CPG_R_HIP], target[CPG_R_KNEE], ground,
+                                               p.uphill_hip_flexion_gain,
+                                               p.uphill_knee_flexion_gain)
         out[L_HIP_PITCH] = saturate(hip_pitch_torque(
-            target[CPG_L_HIP], q[L_HIP_PITCH], dq[L_HIP_PITCH], p.hip_kp, p.hip_kd,
+            l_hip, q[L_HIP_PITCH], dq[L_HIP_PITCH], p.hip_kp, p.hip_kd,
             p.hip_limit, p.limit_stiffness), limit[L_HIP_PITCH])
         out[R_HIP_PITCH] = saturate(hip_pitch_torque(
-            target[CPG_R_HIP], q[R_HIP_PITCH], dq[R_HIP_PITCH], p.hip_kp, p.hip_kd,
+            r_hip, q[R_HIP_PITCH], dq[R_HIP_PITCH], p.hip_kp, p.hip_kd,
             p.hip_limit, p.limit_stiffness), limit[R_HIP_PITCH])
         out[L_KNEE] = saturate(knee_torque(
-            target[CPG_L_KNEE], q[L_KNEE], dq[L_KNEE], p.knee_kp, p.knee_kd,
+            l_knee, q[L_KNEE], dq[L_KNEE], p.knee_kp, p.knee_kd,
             p.knee_limit, p.limit_stiffness), limit[L_KNEE])
         out[R_KNEE] = saturate(knee_torque(
-            target[CPG_R_KNEE], q[R_KNEE], dq[R_KNEE], p.knee_kp, p.knee_kd,
+            r_knee, q[R_KNEE], dq[R_KNEE], p.knee_kp, p.knee_kd,
             p.knee_limit, p.limit_stiffness), limit[R_KNEE])
 
         # Ankle pitch: eq. 5.10-5.11; the trunk term goes to the foot(feet) on the ground.
@@ -320,10 +336,6 @@ class PostureController:
         else:
             left_share = 1.0 if left_stance else 0.0
             right_share = 1.0 if right_stance else 0.0
-        ground = self._ground.update(
-            left_stance, right_stance,
-            foot_pitch(trunk_pitch, q[L_HIP_PITCH], q[L_KNEE], q[L_ANKLE_PITCH]),
-            foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
         # The trunk term holds the trunk upright (eq. 5.10), or leaning into the slope.
         trunk_torque = ankle_trunk_torque(trunk_pitch + p.slope_lean_gain * ground,
                                           trunk_pitch_rate, p.ankle_trunk_kp, p.ankle_trunk_kd)

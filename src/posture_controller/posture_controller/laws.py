@@ -45,7 +45,8 @@ This implementation can offset the target by an estimate of the ground pitch
 (``ground_pitch``, same sign as a foot pitch: > 0 toe down, i.e. downhill in the walking
 direction), which :class:`posture_controller.controller.GroundPitchEstimate` learns from
 the stance foot; with the estimate at 0 (its default, and on level ground) the target is
-eq. 5.11's.
+eq. 5.11's. The same estimate can bend the legs more on an upslope
+(:func:`uphill_flexion_targets`).
 """
 
 from __future__ import annotations
@@ -160,6 +161,21 @@ def ankle_trunk_torque(trunk_pitch: float, trunk_pitch_rate: float,
     derived in the module docstring). Meaningful only with the foot on the ground.
     """
     return TRUNK_TERM_SIGN * (kp * (0.0 - trunk_pitch) + kd * (0.0 - trunk_pitch_rate))
+
+
+def uphill_flexion_targets(hip_target: float, knee_target: float, ground_pitch: float,
+                           hip_gain: float, knee_gain: float) -> tuple[float, float]:
+    """CPG hip and knee targets shifted towards flexion on an upslope (not in the thesis).
+
+    With ``uphill = max(0, -ground_pitch)`` (rad, > 0 when the ground rises in the walking
+    direction): ``(hip_target - hip_gain * uphill, knee_target + knee_gain * uphill)``. The
+    whole leg pattern moves forward and the knees bend more, so the swing foot clears the
+    rising ground and lands ahead, as people walk uphill with more hip and knee flexion.
+    Level ground and downslopes leave the targets unchanged; so do gains of 0 (the thesis:
+    the CPG targets as they are, eq. 5.6-5.7).
+    """
+    uphill = -ground_pitch if ground_pitch < 0.0 else 0.0
+    return hip_target - hip_gain * uphill, knee_target + knee_gain * uphill
 
 
 def lateral_pd_torque(angle: float, rate: float, kp: float, kd: float) -> float:

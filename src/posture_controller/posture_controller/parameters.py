@@ -60,6 +60,14 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
                   'trunk pitch the ankle trunk term holds, per rad of the ground-pitch '
                   'estimate, leaning into the slope: target -slope_lean_gain * ground_pitch '
                   '(forward uphill, backward downhill); 0 holds the trunk upright (eq. 5.10)'),
+    ParameterSpec('uphill_hip_flexion_gain', float, 0.0, 'rad/rad', 0.0, 3.0,
+                  'hip target moved towards flexion (thigh forward) per rad of upslope in the '
+                  'ground-pitch estimate: target - gain * max(0, -ground_pitch); 0 keeps the '
+                  'CPG target (eq. 5.6)'),
+    ParameterSpec('uphill_knee_flexion_gain', float, 0.0, 'rad/rad', 0.0, 3.0,
+                  'knee target moved towards flexion per rad of upslope in the ground-pitch '
+                  'estimate: target + gain * max(0, -ground_pitch); 0 keeps the CPG target '
+                  '(eq. 5.7)'),
     # Lateral PD (eq. 5.13-5.14, Table 5.3).
     ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
                   'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
@@ -148,6 +156,8 @@ class PostureControllerParams:
     ankle_trunk_kd: float = SPECS_BY_NAME['ankle_trunk_kd'].default
     ground_pitch_adaptation: float = SPECS_BY_NAME['ground_pitch_adaptation'].default
     slope_lean_gain: float = SPECS_BY_NAME['slope_lean_gain'].default
+    uphill_hip_flexion_gain: float = SPECS_BY_NAME['uphill_hip_flexion_gain'].default
+    uphill_knee_flexion_gain: float = SPECS_BY_NAME['uphill_knee_flexion_gain'].default
     hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
     hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default
     ankle_roll_kp: float = SPECS_BY_NAME['ankle_roll_kp'].default

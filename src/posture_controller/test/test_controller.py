@@ -362,3 +362,23 @@ def test_slope_lean_gain_moves_the_trunk_target_into_the_slope():
     # ... and an upright trunk is 0.1 rad behind it: toe-up torque pitches the body forward.
     upright = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
     assert upright[INDEX['l_ankle_pitch']] == pytest.approx(-params.ankle_trunk_kp * 0.1)
+
+
+def test_uphill_flexion_gains_bend_the_legs_once_an_upslope_is_learnt():
+    params = PostureControllerParams(ground_pitch_adaptation=1.0, uphill_hip_flexion_gain=1.0,
+                                     uphill_knee_flexion_gain=2.0, hip_kp=20.0, knee_kp=10.0)
+    controller = PostureController(params)
+    q = np.zeros(10)
+    q[INDEX['l_ankle_pitch']] = -0.2                  # left foot flat on an upslope
+    before = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0,
+                                STANCE_N, SWING_N).copy()
+    for _ in range(100):
+        controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
+    after = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N)
+    assert controller.ground_pitch == pytest.approx(-0.2)
+    # zero CPG targets and a straight leg: no hip/knee torque before the slope is learnt ...
+    assert before[INDEX['l_hip_pitch']] == 0.0 and before[INDEX['l_knee']] == 0.0
+    # ... then the targets are hip -0.2 (thigh forward) and knee +0.4 (flexion), both legs
+    for leg in ('l', 'r'):
+        assert after[INDEX[f'{leg}_hip_pitch']] == pytest.approx(params.hip_kp * -0.2)
+        assert after[INDEX[f'{leg}_knee']] == pytest.approx(params.knee_kp * 0.4)

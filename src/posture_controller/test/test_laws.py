@@ -109,3 +109,13 @@ def test_saturate_and_clamp():
     assert laws.clamp(-0.1, 0.0, 0.8) == 0.0
     assert laws.clamp(0.9, 0.0, 0.8) == 0.8
     assert laws.clamp(0.4, 0.0, 0.8) == 0.4
+
+
+def test_uphill_flexion_bends_hip_and_knee_only_on_an_upslope():
+    # 0.2 rad upslope (ground_pitch < 0: toe up): hip 0.1 -> 0.1 - 1.0 * 0.2, knee 0.3 + 1.5 * 0.2
+    assert laws.uphill_flexion_targets(0.1, 0.3, -0.2, 1.0, 1.5) == pytest.approx((-0.1, 0.6))
+    # level ground and downslopes leave the CPG targets alone
+    assert laws.uphill_flexion_targets(0.1, 0.3, 0.0, 1.0, 1.5) == (0.1, 0.3)
+    assert laws.uphill_flexion_targets(0.1, 0.3, 0.2, 1.0, 1.5) == (0.1, 0.3)
+    # gains of 0 are the thesis
+    assert laws.uphill_flexion_targets(0.1, 0.3, -0.2, 0.0, 0.0) == (0.1, 0.3)
