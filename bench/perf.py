@@ -3,6 +3,8 @@
 
     source scripts/env.sh && python bench/perf.py [--graph-seconds S] [--realtime-seconds S]
                                                   [--search-seconds S] [--preset NAME]
+                                                  [--executor single|events]
+    python bench/perf.py --graph-only --executors single,events --repeat 3   # quick A/B
 
 Prints one table:
  1. raw MuJoCo step rate of the model (mj_step alone) and BipedSim ticks/s with the ground;
@@ -94,11 +96,15 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def run_walk(out, seconds, preset, mode='sync'):
-    """scripts/walk into `out`; returns the CPU seconds of each node process."""
+def run_walk(out, seconds, preset, mode='sync', executor=None):
+    """scripts/walk into `out`; returns the CPU % of each node process."""
+    env = dict(os.environ)
+    if executor is not None:
+        env['NODE_SUPPORT_EXECUTOR'] = executor
     proc = subprocess.Popen([str(ROOT / 'scripts' / 'walk'), '--out', str(out), '--duration',
                              str(seconds), '--preset', preset, '--mode', mode, '--no-report'],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            env=env)
     cpu, started = {}, {}
     while proc.poll() is None:
         # the nodes are the walk script's children (scripts/run execs the node itself)
@@ -181,6 +187,34 @@ def preset_with_period(preset, period, directory):
     return str(path)
 
 
+def load() -> str:
+    return f'load {os.getloadavg()[0]:.2f}'
+
+
+def graph_ab(args) -> int:
+    """Only the sync graph at 1 ms, for each executor in turn, `--repeat` rounds."""
+    kinds = [k.strip() for k in args.executors.split(',') if k.strip()]
+    print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick: '
+          + ', '.join(NODES) + ' [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
+    for round_ in range(1, args.repeat + 1):
+        for kind in kinds:
+            with tempfile.TemporaryDirectory() as tmp:
+                before = os.getloadavg()[0]
+                cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset,
+                               executor=kind)
+                timing = bag_timing(Path(tmp) / 'sync' / 'bag')
+                per_tick = {n: 1e3 * cpu.get(n, float('nan')) / 100.0 / timing['ticks_per_s']
+                            for n in NODES}
+                print(f"| {round_} | {kind} | {before:.2f} | {timing['rtf']:.2f} | "
+                      f"{timing['ticks_per_s']:,.0f} | "
+                      + ', '.join(f'{per_tick[n]:.2f}' for n in NODES)
+                      + f' | {sum(per_tick.values()):.2f} |', flush=True)
+    return 0
+
+
+NODES = ('biped_sim_node', 'cpg_node', 'posture_controller_node', 'recorder_node')
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--preset', default='default')
@@ -188,8 +222,22 @@ def main(argv=None) -> int:
     parser.add_argument('--realtime-seconds', type=float, default=60.0)
     parser.add_argument('--search-seconds', type=float, default=60.0)
     parser.add_argument('--period-seconds', type=float, default=5.0)
+    parser.add_argument('--executor', default=None, choices=('single', 'events'),
+                        help="node_support's executor for every graph run (default: "
+                             "$NODE_SUPPORT_EXECUTOR, else single)")
+    parser.add_argument('--graph-only', action='store_true',
+                        help='only the sync graph at 1 ms (RTF, ticks/s, CPU per tick), '
+                             'once per executor in --executors, --repeat rounds')
+    parser.add_argument('--executors', default='single,events',
+                        help='with --graph-only: comma-separated executors, alternated')
+    parser.add_argument('--repeat', type=int, default=1)
     args = parser.parse_args(argv)
+    if args.graph_only:
+        return graph_ab(args)
+    executor = args.executor
     rows = []
+    print(f"executor: {executor or os.environ.get('NODE_SUPPORT_EXECUTOR') or 'single'}; "
+          f'{load()} at the start', file=sys.stderr, flush=True)
 
     def row(what, value, target=''):
         rows.append((what, value, target))
@@ -201,9 +249,11 @@ def main(argv=None) -> int:
     rtf_inproc, _ = harness_rtf(args.preset)
     row('2. gait_eval in-process real-time factor', f'{rtf_inproc:.1f}', '>= 10')
     with tempfile.TemporaryDirectory() as tmp:
-        cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset)
+        graph_load = load()
+        cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset, executor=executor)
         timing = bag_timing(Path(tmp) / 'sync' / 'bag')
-        row('3. graph sync RTF at 1 ms (start-up excluded)', f"{timing['rtf']:.2f}", '>= 1.5')
+        row(f'3. graph sync RTF at 1 ms (start-up excluded; {graph_load} before)',
+            f"{timing['rtf']:.2f}", '>= 1.5')
         row('   closed-loop ticks/s', f"{timing['ticks_per_s']:,.0f}", '>= 1500')
         for hop in ('sim_to_cpg', 'cpg_to_controller', 'controller_to_sim'):
             p50, p99 = timing[hop]
@@ -213,7 +263,8 @@ def main(argv=None) -> int:
             row(f'   CPU {name} [%] / [ms per tick]', f'{percent:.0f} / {per_tick:.2f}')
         total = sum(cpu.values()) / 100.0 / timing['ticks_per_s'] * 1e3
         row('   CPU of all processes per tick [ms] (2 cores: RTF <= 2 / this)', f'{total:.2f}')
-        run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime')
+        run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
+                 executor=executor)
         rt = bag_timing(Path(tmp) / 'rt' / 'bag')
         row(f'4. realtime {args.realtime_seconds:g} s: loop rate [ticks/s]',
             f"{rt['ticks_per_s']:,.0f}", '1000')
@@ -225,7 +276,7 @@ def main(argv=None) -> int:
         row('6. graph RTF / in-process RTF', f"{timing['rtf'] / rtf_inproc:.3f}")
         for period in (0.0005, 0.001, 0.002, 0.005):
             path = preset_with_period(args.preset, period, tmp)
-            run_walk(Path(tmp) / f'p{period}', args.period_seconds, path)
+            run_walk(Path(tmp) / f'p{period}', args.period_seconds, path, executor=executor)
             t = bag_timing(Path(tmp) / f'p{period}' / 'bag', skip_s=0.5)
             row(f'   graph RTF at {period * 1e3:g} ms control', f"{t['rtf']:.2f}")
     print('\n| measurement | value | target |\n|---|---|---|')

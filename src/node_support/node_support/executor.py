@@ -1,12 +1,33 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's default single-threaded executor, one instance reused for the whole run. The
-experimental EventsExecutor has a much lower per-message overhead (measured here: the sync
-graph at 0.56 x real time against about 0.25 x, a JointState round trip between two processes
-226 us against 1200 us), but with it the loop sometimes never starts: in 1 of 5 runs of
-test_killed_controller_restarts_and_the_run_completes, and in 2 of 3 full-suite runs (one graph
-test each), the simulator never saw the graph ready within 120 s; 6 of 6 passed with this
-executor (rclpy 7.1.6, 2026-12-13). So it is not used until that is understood.
+rclpy's default single-threaded executor, one instance reused for the whole run, unless the
+environment variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental
+EventsExecutor (``single``, the default, or unset: SingleThreadedExecutor; anything else is
+refused like a bad start-up parameter, exit 2). The EventsExecutor costs much less per
+message (the sync graph at 0.56 x real time against 0.30 x, 2.38 ms of CPU per tick in all
+against 5.56), but it is not the default, because the graph tests then fail now and then
+(1 of 10 runs of test_killed_controller_restarts_and_the_run_completes, and a full suite
+once in two runs). Measured 2026-12-13 (rclpy 7.1.6, Fast DDS 2.14.5), that is not an
+EventsExecutor bug. It is DDS discovery at start-up, which both executors share:
+
+- rclpy's EventsExecutor timers fire (the simulator logged `graph ready` in each of 30
+  three-node starts and in every failed test), so the loop does start.
+- A participant that was already running (the test's driver node, or the recorder under
+  scripts/walk) often sees the nodes started after it only about 3.5 s after it was
+  created itself, however early they came up. Fast DDS's periodic participant announcement
+  (every 3 s by default) completes the match; the first announcements do not. The delay is
+  the same with both executors, and it also happens with no loop running and with the UDP
+  transport only. With a 0.25 s announcement period on every participant it falls to
+  about 0.25 s.
+- The simulator's readiness check (`wait_for_topics`) sees only its own side of the graph:
+  its subscriber counts say nothing about whether the cpg's and the controller's writers
+  have matched the recorder's or the test's readers. A faster loop just runs further
+  before the late pairs match: test_killed_controller runs 2 s of sim time, which the
+  EventsExecutor got through before the test's /clock listener had matched the simulator
+  (the simulator log shows `duration reached`); a scripts/walk bag lost the first 987
+  /cpg/joint_targets, /cpg/state and commands while every simulator topic was complete.
+  The same race with the default executor is likely what lost the 741 CPG targets once
+  (commit 906bd33).
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
@@ -26,6 +47,7 @@ Exit codes of every node's `main()`:
 """
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Callable
@@ -36,6 +58,9 @@ from rclpy.signals import SignalHandlerOptions
 
 from node_support.parameters import ParameterError
 
+#: environment variable naming the executor: 'single' (default) or 'events'
+EXECUTOR_ENV = 'NODE_SUPPORT_EXECUTOR'
+EXECUTORS = ('single', 'events')
 EXIT_OK = 0
 EXIT_BAD_PARAMETER = 2
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -63,10 +88,22 @@ def install_stop_handlers() -> StopRequest:
     return stop
 
 
+def make_executor(context, kind: str | None = None):
+    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'single')."""
+    if kind is None:
+        kind = os.environ.get(EXECUTOR_ENV, '') or 'single'
+    if kind == 'single':
+        return SingleThreadedExecutor(context=context)
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    raise ParameterError(f'{EXECUTOR_ENV}={kind!r}: expected one of {list(EXECUTORS)}')
+
+
 def spin(node, until: Callable[[], bool] | None = None, stop: StopRequest | None = None
          ) -> None:
     """Process `node`'s callbacks until rclpy shuts down, `stop` is set or `until()` is true."""
-    executor = SingleThreadedExecutor(context=node.context)
+    executor = make_executor(node.context)
     executor.add_node(node)
     try:
         while rclpy.ok(context=node.context) and not stop \

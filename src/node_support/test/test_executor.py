@@ -1,0 +1,58 @@
+"""The executor is chosen by NODE_SUPPORT_EXECUTOR; a node spins with either the same way."""
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from std_msgs.msg import String
+
+from node_support.executor import EXECUTOR_ENV, make_executor, spin
+from node_support.parameters import ParameterError
+
+
+@pytest.fixture
+def context():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+def test_default_is_the_single_threaded_executor(context, monkeypatch):
+    monkeypatch.delenv(EXECUTOR_ENV, raising=False)
+    executor = make_executor(context)
+    assert isinstance(executor, SingleThreadedExecutor)
+    executor.shutdown()
+
+
+def test_events_selects_the_events_executor(context, monkeypatch):
+    monkeypatch.setenv(EXECUTOR_ENV, 'events')
+    executor = make_executor(context)
+    assert not isinstance(executor, SingleThreadedExecutor)
+    assert type(executor).__name__ == 'EventsExecutor'
+    executor.shutdown()
+
+
+def test_an_unknown_executor_is_refused_naming_the_variable_and_the_choices(context,
+                                                                            monkeypatch):
+    monkeypatch.setenv(EXECUTOR_ENV, 'multi')
+    with pytest.raises(ParameterError, match=r"NODE_SUPPORT_EXECUTOR='multi'.*'single'"):
+        make_executor(context)
+
+
+@pytest.mark.parametrize('kind', ['single', 'events'])
+def test_timer_and_subscription_run_with_either_executor(context, monkeypatch, kind):
+    """A timer publishes, a subscription of the same node receives: spin stops on until()."""
+    monkeypatch.setenv(EXECUTOR_ENV, kind)
+    node = rclpy.create_node(f'executor_test_{kind}', context=context)
+    received, ticks = [], []
+    node.create_subscription(String, 'executor_test', lambda m: received.append(m.data), 10)
+    pub = node.create_publisher(String, 'executor_test', 10)
+
+    def tick():
+        ticks.append(1)
+        pub.publish(String(data=str(len(ticks))))
+    node.create_timer(0.01, tick)
+    import time
+    deadline = time.monotonic() + 10.0
+    spin(node, until=lambda: len(received) >= 3 or time.monotonic() > deadline)
+    node.destroy_node()
+    assert len(received) >= 3, (kind, len(ticks), received)
