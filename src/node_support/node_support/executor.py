@@ -6,9 +6,10 @@ EventsExecutor (``single``, the default, or unset: SingleThreadedExecutor; anyth
 refused like a bad start-up parameter, exit 2). The EventsExecutor costs much less per
 message (the sync graph at 0.56 x real time against 0.30 x, 2.38 ms of CPU per tick in all
 against 5.56), but it is not the default, because the graph tests then fail now and then
-(1 of 10 runs of test_killed_controller_restarts_and_the_run_completes, and a full suite
-once in two runs). Measured 2026-12-13 (rclpy 7.1.6, Fast DDS 2.14.5), that is not an
-EventsExecutor bug. It is DDS discovery at start-up, which both executors share:
+(test_killed_controller_restarts_and_the_run_completes: 1 of 10 runs, and a batch run with
+-x failed its first; one full suite: one test_walk failure). Measured 2026-12-13 (rclpy 7.1.6,
+Fast DDS 2.14.5), the cause is not an EventsExecutor bug. It is DDS discovery at start-up,
+which both executors share:
 
 - rclpy's EventsExecutor timers fire (the simulator logged `graph ready` in each of 30
   three-node starts and in every failed test), so the loop does start.
@@ -26,8 +27,9 @@ EventsExecutor bug. It is DDS discovery at start-up, which both executors share:
   EventsExecutor got through before the test's /clock listener had matched the simulator
   (the simulator log shows `duration reached`); a scripts/walk bag lost the first 987
   /cpg/joint_targets, /cpg/state and commands while every simulator topic was complete.
-  The same race with the default executor is likely what lost the 741 CPG targets once
-  (commit 906bd33).
+  With /clock added to that test's wait_for_topics (a copy of the test), 10 of 10 passed with
+  the EventsExecutor. The same race with the default executor may be what lost the 741 CPG
+  targets once (commit 906bd33; not reproduced).
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
