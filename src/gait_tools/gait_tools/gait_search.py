@@ -57,7 +57,7 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 6
+SEARCH_SPACE_VERSION = 7
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -163,6 +163,11 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
                     'knee target shift towards flexion per rad of upslope (see the hip gain); '
                     '0 is the thesis. Added in search space v6.'),
+    SearchParameter('heading_gain', 0.0, 0.5, False,
+                    'hip target offsets per rad of heading error (posture_controller.laws'
+                    '.heading_hip_offsets); 0 lets the heading drift, as in the thesis. A v6 '
+                    'best climbed +10 deg for 20 s, then turned +60 deg by 30 s and stalled '
+                    'across the slope. Added in search space v7.'),
 )
 """The searched numbers. Fixed instead (FIXED_CPG): tonic_input u0 = 1, because the Matsuoka
 network is scale-invariant (u0 -> c u0 scales every state, so amplitude ~ u0 and frequency does
@@ -181,7 +186,8 @@ _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_h
                'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
 _CONTROLLER_DIRECT = ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
                       'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
-                      'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain')
+                      'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
+                      'heading_gain')
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures the network shape's frequency and amplitudes."""

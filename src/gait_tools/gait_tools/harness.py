@@ -6,7 +6,7 @@ Per control period, exactly what the graph does in sync mode:
 2. the CPG update (cpg_node): dt = stamp difference (0 on the first tick), hip/knee angles
    and rates as feedback, stance per leg from the foot normal force
    (cpg_generator.stance.leg_in_stance);
-3. the controller (posture_controller_node): trunk pitch and rate from the IMU
+3. the controller (posture_controller_node): trunk pitch, pitch rate and yaw from the IMU
    quaternion and gyro, PostureController.compute;
 4. the simulator holds those torques for one control period.
 
@@ -32,7 +32,8 @@ from cpg_generator.matsuoka import CpgDivergedError
 from cpg_generator.params import CPG_JOINT_NAMES, load_params_file, preset_path
 from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
 from posture_controller import (PostureController, PostureControllerParams,
-                                trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro)
+                                trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
+                                trunk_yaw_from_quaternion)
 
 from gait_tools import metrics
 
@@ -157,7 +158,7 @@ class ClosedLoop:
             pitch = trunk_pitch_from_quaternion(x, y, z, w)
             pitch_rate = trunk_pitch_rate_from_gyro(x, y, z, w, *gyro.tolist())
             torques = controller.compute(positions, velocities, targets, pitch, pitch_rate,
-                                         left[2], right[2])
+                                         left[2], right[2], trunk_yaw_from_quaternion(x, y, z, w))
             times[n] = t_ns / 1e9
             trunk_x[n] = sim.trunk_position[0]
             hip_target[n] = targets[0]

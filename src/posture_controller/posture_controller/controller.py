@@ -20,7 +20,8 @@ from .joints import (
 )
 from .laws import (
     DOUBLE_SUPPORT_TRUNK_SHARE, ankle_joint_torque, ankle_trunk_torque, clamp, foot_pitch,
-    hip_pitch_torque, knee_torque, lateral_pd_torque, saturate, uphill_flexion_targets,
+    heading_error, heading_hip_offsets, hip_pitch_torque, knee_torque, lateral_pd_torque,
+    saturate, uphill_flexion_targets,
 )
 from .parameters import SPECS_BY_NAME, PostureControllerParams
 from .stance import StanceDetector
@@ -140,6 +141,9 @@ class PostureController:
       * on an upslope of the estimate, ``uphill_hip_flexion_gain`` and
         ``uphill_knee_flexion_gain`` > 0 bend the hip and knee targets further
         (:func:`posture_controller.laws.uphill_flexion_targets`; not in the thesis).
+      * with ``heading_gain`` > 0 and a ``trunk_yaw``, opposite hip target offsets steer
+        back to the yaw of the first step (:func:`posture_controller.laws.heading_hip_offsets`;
+        not in the thesis).
     - Hip and ankle roll on both legs, always: lateral PD eq. 5.13-5.14.
     - Every torque saturated to its per-joint limit (:attr:`torque_limits`).
 
@@ -158,6 +162,7 @@ class PostureController:
         self._right_stance = StanceDetector(params.stance_threshold_on,
                                             params.stance_threshold_off)
         self._ground = GroundPitchEstimate(params.ground_pitch_adaptation)
+        self._heading_reference: float | None = None
         self._torques = np.zeros(_N_JOINTS)
         self._torque_limits: list[float] = [0.0] * _N_JOINTS
         self.last_fault: str | None = None
@@ -228,12 +233,19 @@ class PostureController:
         """The ground-pitch estimate the ankle targets use (rad, > 0 downhill)."""
         return self._ground.value
 
+    @property
+    def heading_reference(self) -> float | None:
+        """The yaw (rad) the heading term holds: that of the first :meth:`compute` given a
+        ``trunk_yaw`` since construction or :meth:`reset`; None before."""
+        return self._heading_reference
+
     def reset(self) -> None:
-        """Forget the stance states, the ground estimate and the last fault (e.g. on a
-        simulation reset)."""
+        """Forget the stance states, the ground estimate, the held heading and the last
+        fault (e.g. on a simulation reset)."""
         self._left_stance.reset()
         self._right_stance.reset()
         self._ground.reset()
+        self._heading_reference = None
         self._torques[:] = 0.0
         self.last_fault = None
         self.last_output_safe = False
@@ -269,14 +281,18 @@ class PostureController:
                 velocities: Sequence[float] | np.ndarray,
                 cpg_targets: Sequence[float] | np.ndarray,
                 trunk_pitch: float, trunk_pitch_rate: float,
-                left_normal_force: float, right_normal_force: float) -> np.ndarray:
+                left_normal_force: float, right_normal_force: float,
+                trunk_yaw: float | None = None) -> np.ndarray:
         """Joint torques (N m, shape (10,), ``JOINT_NAMES`` order) for one control step.
 
         ``positions`` (rad) and ``velocities`` (rad/s): 10 values in ``JOINT_NAMES`` order.
         ``cpg_targets`` (rad): 4 values in ``CPG_JOINT_NAMES`` order (eq. 5.6-5.7).
         ``trunk_pitch`` (rad, > 0 leaning forward) and ``trunk_pitch_rate`` (rad/s): see
         :mod:`posture_controller.orientation`. ``*_normal_force`` (N, > 0 pushing the foot
-        up) feed the stance detectors. Raises ValueError for wrong array lengths.
+        up) feed the stance detectors. ``trunk_yaw`` (rad, > 0 turned left, see
+        :func:`posture_controller.orientation.trunk_yaw_from_quaternion`) feeds the heading
+        term; None (no heading known) leaves it out. Raises ValueError for wrong array
+        lengths.
         """
         q = _as_float_list(positions, _N_JOINTS, 'positions')
         dq = _as_float_list(velocities, _N_JOINTS, 'velocities')
@@ -287,9 +303,11 @@ class PostureController:
         right_stance = self._right_stance.update(right_normal_force)
 
         # One finiteness test for all inputs: a sum is finite only if every term is.
-        if not math.isfinite(sum(q) + sum(dq) + sum(target) + trunk_pitch + trunk_pitch_rate):
+        yaw = 0.0 if trunk_yaw is None else trunk_yaw
+        if not math.isfinite(sum(q) + sum(dq) + sum(target) + trunk_pitch + trunk_pitch_rate
+                             + yaw):
             self.last_fault = _describe_non_finite(q, dq, target, trunk_pitch,
-                                                   trunk_pitch_rate)
+                                                   trunk_pitch_rate, yaw)
             self.last_output_safe = True
             return self.safe_output(dq)
 
@@ -310,13 +328,21 @@ class PostureController:
             foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
 
         # Hip and knee pitch: eq. 5.4-5.7 with the limits of section 5.5.5, the targets bent
-        # further on an upslope (uphill_*_flexion_gain; 0 = the CPG targets).
+        # further on an upslope (uphill_*_flexion_gain) and the hips offset to hold the
+        # heading (heading_gain); with those gains 0, the CPG targets as they are.
         l_hip, l_knee = uphill_flexion_targets(target[CPG_L_HIP], target[CPG_L_KNEE], ground,
                                                p.uphill_hip_flexion_gain,
                                                p.uphill_knee_flexion_gain)
         r_hip, r_knee = uphill_flexion_targets(target[CPG_R_HIP], target[CPG_R_KNEE], ground,
                                                p.uphill_hip_flexion_gain,
                                                p.uphill_knee_flexion_gain)
+        if trunk_yaw is not None:
+            if self._heading_reference is None:
+                self._heading_reference = trunk_yaw
+            left_offset, right_offset = heading_hip_offsets(
+                heading_error(trunk_yaw, self._heading_reference), p.heading_gain)
+            l_hip += left_offset
+            r_hip += right_offset
         out[L_HIP_PITCH] = saturate(hip_pitch_torque(
             l_hip, q[L_HIP_PITCH], dq[L_HIP_PITCH], p.hip_kp, p.hip_kd,
             p.hip_limit, p.limit_stiffness), limit[L_HIP_PITCH])
@@ -371,7 +397,8 @@ class PostureController:
 
 
 def _describe_non_finite(q: list[float], dq: list[float], target: list[float],
-                         trunk_pitch: float, trunk_pitch_rate: float) -> str:
+                         trunk_pitch: float, trunk_pitch_rate: float,
+                         trunk_yaw: float = 0.0) -> str:
     """Name every non-finite input (only called on the fault path)."""
     bad = [f'positions[{name}]={value}' for name, value in zip(JOINT_NAMES, q)
            if not math.isfinite(value)]
@@ -383,6 +410,8 @@ def _describe_non_finite(q: list[float], dq: list[float], target: list[float],
         bad.append(f'trunk_pitch={trunk_pitch}')
     if not math.isfinite(trunk_pitch_rate):
         bad.append(f'trunk_pitch_rate={trunk_pitch_rate}')
+    if not math.isfinite(trunk_yaw):
+        bad.append(f'trunk_yaw={trunk_yaw}')
     if not bad:
         return 'inputs too large (their sum overflows); safe output used'
     return 'non-finite input: ' + ', '.join(bad) + '; safe output used'

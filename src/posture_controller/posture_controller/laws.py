@@ -51,6 +51,8 @@ eq. 5.11's. The same estimate can bend the legs more on an upslope
 
 from __future__ import annotations
 
+import math
+
 TRUNK_TERM_SIGN: float = -1.0
 """Factor applied to the thesis' trunk term ``k_p2 (0 - theta_tr) + k_d2 (0 - dtheta_tr)``
 of eq. 5.10 to get the stance-ankle motor torque in REP 103 axes. Not a tuning knob: it
@@ -176,6 +178,30 @@ def uphill_flexion_targets(hip_target: float, knee_target: float, ground_pitch: 
     """
     uphill = -ground_pitch if ground_pitch < 0.0 else 0.0
     return hip_target - hip_gain * uphill, knee_target + knee_gain * uphill
+
+
+HEADING_ERROR_LIMIT: float = 0.5
+"""Largest heading error (rad, about 29 deg) the heading term acts on: a robot turned
+further (e.g. by a push) is steered back at the same, bounded rate."""
+
+
+def heading_error(yaw: float, reference: float) -> float:
+    """``yaw - reference`` wrapped into [-pi, pi), then clamped to +-HEADING_ERROR_LIMIT."""
+    error = (yaw - reference + math.pi) % (2.0 * math.pi) - math.pi
+    return clamp(error, -HEADING_ERROR_LIMIT, HEADING_ERROR_LIMIT)
+
+
+def heading_hip_offsets(error: float, gain: float) -> tuple[float, float]:
+    """Hip pitch target offsets (left, right) that steer back to the held heading (not in
+    the thesis, which walks a plane: this biped has no hip yaw joint).
+
+    ``(+gain * error, -gain * error)``: turned right of the reference (error < 0), the left
+    leg's pattern moves forward and the right leg's back, so the left foot lands further
+    ahead than the right and the robot turns back left (sign measured in gait_eval: with the
+    opposite sign the robot turned away from a 0.2 rad reference). 0 gain: no offsets.
+    """
+    offset = gain * error
+    return offset, -offset
 
 
 def lateral_pd_torque(angle: float, rate: float, kp: float, kd: float) -> float:

@@ -2,7 +2,8 @@
 
 Axes: x forward, y left, z up. Trunk pitch theta_tr (eq. 5.10) is the pitch angle of the
 yaw-pitch-roll (ZYX, intrinsic) decomposition of the trunk orientation, positive about +y:
-the front goes down, i.e. the trunk leans FORWARD.
+the front goes down, i.e. the trunk leans FORWARD. The yaw of the same decomposition
+(positive about +z: turned left) is the heading the controller can hold (not in the thesis).
 """
 
 from __future__ import annotations
@@ -54,6 +55,17 @@ def trunk_pitch_from_quaternion(x: float, y: float, z: float, w: float) -> float
     elif sine < -1.0:
         sine = -1.0
     return math.asin(sine)
+
+
+def trunk_yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Trunk yaw (heading, rad, in (-pi, pi], > 0 turned left) of quaternion (x, y, z, w).
+
+    ZYX decomposition: yaw = atan2(2 (w z + x y), w^2 + x^2 - y^2 - z^2) (scale invariant,
+    so a nearly unit quaternion needs no normalisation). Raises ValueError for a zero,
+    non-finite or non-unit quaternion (see :func:`trunk_pitch_from_quaternion`).
+    """
+    _check_quaternion(x, y, z, w)
+    return math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
 
 
 def trunk_pitch_rate_from_gyro(x: float, y: float, z: float, w: float,

@@ -68,6 +68,12 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
                   'knee target moved towards flexion per rad of upslope in the ground-pitch '
                   'estimate: target + gain * max(0, -ground_pitch); 0 keeps the CPG target '
                   '(eq. 5.7)'),
+    # Heading hold (not in the thesis; 0 = off).
+    ParameterSpec('heading_gain', float, 0.0, 'rad/rad', 0.0, 1.0,
+                  'hip pitch target offset per rad of heading error (trunk yaw minus the yaw '
+                  'of the first control step, wrapped, clamped to 0.5 rad): left +gain * '
+                  'error, right -gain * error, steering back to the heading the robot started '
+                  'with; 0 lets the heading drift (the thesis)'),
     # Lateral PD (eq. 5.13-5.14, Table 5.3).
     ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
                   'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
@@ -158,6 +164,7 @@ class PostureControllerParams:
     slope_lean_gain: float = SPECS_BY_NAME['slope_lean_gain'].default
     uphill_hip_flexion_gain: float = SPECS_BY_NAME['uphill_hip_flexion_gain'].default
     uphill_knee_flexion_gain: float = SPECS_BY_NAME['uphill_knee_flexion_gain'].default
+    heading_gain: float = SPECS_BY_NAME['heading_gain'].default
     hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
     hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default
     ankle_roll_kp: float = SPECS_BY_NAME['ankle_roll_kp'].default

@@ -42,7 +42,7 @@ from node_support.throttle import ThrottledLog
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
                                 trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
-                                validate_parameter)
+                                trunk_yaw_from_quaternion, validate_parameter)
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
@@ -251,6 +251,7 @@ class PostureControllerNode(Node):
         try:
             pitch = trunk_pitch_from_quaternion(q.x, q.y, q.z, q.w)
             pitch_rate = trunk_pitch_rate_from_gyro(q.x, q.y, q.z, q.w, w.x, w.y, w.z)
+            yaw = trunk_yaw_from_quaternion(q.x, q.y, q.z, q.w)
         except ValueError as exc:
             self._reject('imu', f'/imu: {exc}')
             return
@@ -260,7 +261,7 @@ class PostureControllerNode(Node):
             return
         torques = self.controller.compute(
             self._positions, self._velocities, self._targets, pitch, pitch_rate,
-            inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z)
+            inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z, yaw)
         if self.controller.last_fault:
             self._log.warning('fault', f'{self.controller.last_fault}')
         self._publish_torques(torques)

@@ -382,3 +382,31 @@ def test_uphill_flexion_gains_bend_the_legs_once_an_upslope_is_learnt():
     for leg in ('l', 'r'):
         assert after[INDEX[f'{leg}_hip_pitch']] == pytest.approx(params.hip_kp * -0.2)
         assert after[INDEX[f'{leg}_knee']] == pytest.approx(params.knee_kp * 0.4)
+
+
+def test_heading_gain_steers_back_to_the_first_yaw():
+    params = PostureControllerParams(heading_gain=0.5, hip_kp=20.0, hip_kd=0.0)
+    controller = PostureController(params)
+    zero = np.zeros(10)
+    # no yaw given: no heading term and nothing held
+    torques = controller.compute(zero, zero, np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N)
+    assert controller.heading_reference is None
+    assert torques[INDEX['l_hip_pitch']] == 0.0
+    # the first yaw is held: no offset at it ...
+    torques = controller.compute(zero, zero, np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N, 0.4)
+    assert controller.heading_reference == 0.4
+    assert torques[INDEX['l_hip_pitch']] == 0.0 and torques[INDEX['r_hip_pitch']] == 0.0
+    # ... turned 0.2 rad right of it: left hip target -0.1 (forward), right +0.1
+    torques = controller.compute(zero, zero, np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N, 0.2)
+    assert torques[INDEX['l_hip_pitch']] == pytest.approx(20.0 * -0.1)
+    assert torques[INDEX['r_hip_pitch']] == pytest.approx(20.0 * 0.1)
+    controller.reset()
+    assert controller.heading_reference is None
+
+
+def test_a_non_finite_yaw_gives_the_safe_output_and_names_it():
+    controller = PostureController()
+    zero = np.zeros(10)
+    controller.compute(zero, zero, np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N, float('nan'))
+    assert controller.last_output_safe
+    assert 'trunk_yaw=nan' in controller.last_fault

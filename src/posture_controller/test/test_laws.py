@@ -1,5 +1,6 @@
 """Each scalar law of section 5.5 against hand-computed numbers."""
 
+import math
 import sys
 from pathlib import Path
 
@@ -119,3 +120,19 @@ def test_uphill_flexion_bends_hip_and_knee_only_on_an_upslope():
     assert laws.uphill_flexion_targets(0.1, 0.3, 0.2, 1.0, 1.5) == (0.1, 0.3)
     # gains of 0 are the thesis
     assert laws.uphill_flexion_targets(0.1, 0.3, -0.2, 0.0, 0.0) == (0.1, 0.3)
+
+
+def test_heading_error_wraps_and_is_clamped():
+    assert laws.heading_error(0.1, 0.0) == pytest.approx(0.1)
+    assert laws.heading_error(-0.1, 0.2) == pytest.approx(-0.3)
+    # across +-pi: 3.1 rad and -3.1 rad are 0.083 rad apart, not 6.2
+    assert laws.heading_error(-3.1, 3.1) == pytest.approx(2 * math.pi - 6.2)
+    assert laws.heading_error(2.0, 0.0) == laws.HEADING_ERROR_LIMIT
+    assert laws.heading_error(-2.0, 0.0) == -laws.HEADING_ERROR_LIMIT
+
+
+def test_heading_hip_offsets_move_the_legs_oppositely():
+    # turned right (error < 0): the left leg's pattern forward (hip target down), the right back
+    left, right = laws.heading_hip_offsets(-0.2, 0.5)
+    assert left == pytest.approx(-0.1) and right == pytest.approx(0.1)
+    assert laws.heading_hip_offsets(0.3, 0.0) == (0.0, -0.0)

@@ -13,7 +13,7 @@ except ImportError:  # source checkout without the package installed
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from posture_controller import (  # noqa: E402
-    trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
+    trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro, trunk_yaw_from_quaternion,
 )
 
 
@@ -126,3 +126,17 @@ def test_pitch_rate_matches_finite_difference_with_roll_and_yaw():
 def test_non_finite_gyro_raises():
     with pytest.raises(ValueError, match='gyro'):
         trunk_pitch_rate_from_gyro(0.0, 0.0, 0.0, 1.0, 0.0, math.nan, 0.0)
+
+
+def test_yaw_of_combined_yaw_pitch_roll_and_its_sign():
+    for yaw, pitch, roll in [(0.8, 0.3, -0.2), (-2.5, -0.6, 0.4), (3.0, 1.1, 0.5), (0.0, 0.2, 0.1)]:
+        q = from_yaw_pitch_roll(yaw, pitch, roll)
+        assert trunk_yaw_from_quaternion(*q) == pytest.approx(yaw)
+    # turned left (about +z): the front (x axis) points to +y
+    q = axis_angle((0, 0, 1), 0.3)
+    assert rotate(q, (1.0, 0.0, 0.0))[1] > 0.0
+    assert trunk_yaw_from_quaternion(*q) == pytest.approx(0.3)
+    # a nearly unit quaternion is accepted unnormalised; a broken one is refused
+    assert trunk_yaw_from_quaternion(*(1.005 * c for c in q)) == pytest.approx(0.3)
+    with pytest.raises(ValueError, match='norm'):
+        trunk_yaw_from_quaternion(0.0, 0.0, 0.5, 0.5)
