@@ -38,6 +38,7 @@ import math
 import multiprocessing
 import os
 import shlex
+import signal
 import sys
 import textwrap
 import time
@@ -613,6 +614,32 @@ def warm_start_points(storage, study_name: str, count: int) -> list[dict[str, fl
     return points
 
 
+class _StopSignals:
+    """SIGINT and SIGTERM stop a search as Ctrl-C does: KeyboardInterrupt in the main process,
+    whose pool exit terminates the workers; the finished trials stay in the study and the run
+    is recorded. Installed explicitly because a shell starts a background job with SIGINT
+    ignored (Python then has no KeyboardInterrupt), and SIGTERM would otherwise kill the run
+    without recording it. The exit status is 128 + the signal (130, 143)."""
+
+    def __init__(self) -> None:
+        self.signum = signal.SIGINT
+        self._previous = {sig: signal.signal(sig, self._handler)
+                          for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    @property
+    def name(self) -> str:
+        return signal.Signals(self.signum).name + (', Ctrl-C' if self.signum == signal.SIGINT
+                                                   else '')
+
+    def _handler(self, signum, frame) -> None:
+        self.signum = signum
+        raise KeyboardInterrupt
+
+    def restore(self) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+
 def split_trials(total: int, jobs: int) -> list[int]:
     """Trials per worker, as even as possible, summing to `total`."""
     return [total // jobs + (1 if k < total % jobs else 0) for k in range(jobs)]
@@ -864,6 +891,7 @@ def main(argv=None) -> int:
                           args.startup_trials, n, args.timeout, base, tuple(scenarios),
                           args.duration, started, args.quiet)
                 for k, n in enumerate(split_trials(args.trials, args.jobs)) if n > 0]
+        stop = _StopSignals()
         try:
             if len(jobs) == 1:
                 run_worker(jobs[0])
@@ -871,9 +899,11 @@ def main(argv=None) -> int:
                 with multiprocessing.get_context('spawn').Pool(len(jobs)) as pool:
                     pool.map(run_worker, jobs, chunksize=1)
         except KeyboardInterrupt:
-            print('\ngait_search: interrupted; finished trials are in the study',
+            print(f'\ngait_search: interrupted ({stop.name}); finished trials are in the study',
                   file=sys.stderr)
             interrupted = True
+        finally:
+            stop.restore()
     elapsed = time.time() - started
     study = optuna.load_study(study_name=args.study, storage=make_storage(args.storage))
     command = 'gait_search ' + ' '.join(shlex.quote(a) for a in
@@ -884,9 +914,9 @@ def main(argv=None) -> int:
                            'sampler': args.sampler, 'trials': new_trials,
                            'wall_s': round(elapsed, 1), 'finished': _now(),
                            'warm_start': args.warm_start if done_before == 0 else None,
-                           **({'note': 'interrupted (Ctrl-C)'} if interrupted else {})})
+                           **({'note': f'interrupted ({stop.name})'} if interrupted else {})})
     if interrupted:
-        return 130
+        return 128 + stop.signum
     complete = [t for t in study.trials if t.value is not None]
     print(f'gait_search: {new_trials} trials in {elapsed:.0f} s; the study has '
           f'{len(complete)} complete trials', file=sys.stderr)

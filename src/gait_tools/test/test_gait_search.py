@@ -2,6 +2,9 @@
 
 import json
 import math
+import signal
+import subprocess
+import sys
 import warnings
 
 import pytest
@@ -160,3 +163,39 @@ def test_a_chosen_trial_is_written_with_a_note(tmp_path):
     assert gait_search.main(args + ['--trial', '999']) == 2
     with pytest.raises(SystemExit):   # --trial needs --trials 0
         gait_search.main(['--trial', '1', '--out', str(out)])
+
+
+@pytest.mark.parametrize('signum, jobs, ignore_sigint', [
+    (signal.SIGINT, '1', True),    # as a shell starts a background job: SIGINT ignored
+    (signal.SIGTERM, '2', False),  # the worker pool
+])
+def test_a_signal_stops_the_search_and_records_the_run(tmp_path, signum, jobs, ignore_sigint):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    args = ['--trials', '1000', '--jobs', jobs, '--duration', '2.0', '--scenarios', 'level',
+            '--startup-trials', '2', '--seed', '3', '--storage', storage, '--study', 'sig']
+    code = 'import sys; from gait_tools.gait_search import main; sys.exit(main())'
+    preexec = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if ignore_sigint else None
+    process = subprocess.Popen([sys.executable, '-c', code, *args], stderr=subprocess.PIPE,
+                               text=True, preexec_fn=preexec)
+    try:
+        seen = []
+        for line in process.stderr:  # wait for the first finished trial
+            seen.append(line)
+            if ' trial ' in line and 'score' in line:
+                break
+        else:
+            pytest.fail('the search never finished a trial:\n' + ''.join(seen))
+        process.send_signal(signum)
+        process.stderr.read()
+        assert process.wait(timeout=60) == 128 + signum
+    finally:
+        process.kill()
+        process.wait()
+    study = optuna.load_study(study_name='sig', storage=storage)
+    runs = study.user_attrs['runs']
+    assert len(runs) == 1 and runs[0]['note'] == \
+        f'interrupted ({signal.Signals(signum).name}' + \
+        (', Ctrl-C)' if signum == signal.SIGINT else ')')
+    assert runs[0]['trials'] >= 1
+    assert any(t.value is not None for t in study.trials)
