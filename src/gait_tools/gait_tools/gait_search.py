@@ -329,6 +329,8 @@ class Scenario:
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('level', TerrainSpec()),
     Scenario('slope_down_up', TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=0.6)),
+    Scenario('slope_down_up_long', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                                transition_m=1.5)),
     Scenario('slope_up5', TerrainSpec('slope', slope_deg=5.0)),
     Scenario('slope_down5', TerrainSpec('slope', slope_deg=-5.0)),
     Scenario('slope_up10', TerrainSpec('slope', slope_deg=10.0)),
@@ -341,8 +343,9 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('push_left', TerrainSpec(), Push(5.6, 0.3, 'left')),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
-short rollout reaches the uphill; the pushes come at different times so no phase of the gait
-is singled out."""
+short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V
+at another phase of the gait, with more speed); bench/walking_envelope.py checks 1 and 2 m.
+The pushes come at different times so no phase of the gait is singled out."""
 
 DEFAULT_SCENARIOS = ('level', 'slope_down_up', 'uneven_s1', 'uneven_s2', 'push_forward',
                      'push_backward')
