@@ -5,6 +5,11 @@
 # Discovery: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (only 127.0.0.1; no multicast off the
 # machine) unless you set it yourself before sourcing, e.g. ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET
 # on a robot network. ROS_DOMAIN_ID defaults to 37; set your own to keep graphs apart.
+#
+# Fast DDS profile: FASTRTPS_DEFAULT_PROFILES_FILE (the variable Fast DDS 2.14, Jazzy's, reads)
+# points at scripts/fastdds_profile.xml unless you set your own: participants re-announce
+# themselves every 0.25 s instead of 3 s, so one started before the others meets them sooner.
+# It sets no address or transport; the discovery range above still decides where DDS talks.
 
 _cpg_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
@@ -34,6 +39,7 @@ fi
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-37}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$_cpg_root/scripts/fastdds_profile.xml}"
 # Matplotlib must not look for a display.
 export MPLBACKEND="${MPLBACKEND:-Agg}"
 unset _cpg_root

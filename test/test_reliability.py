@@ -50,7 +50,10 @@ SIM_LIMITS = CONTROLLER_LIMITS           # biped_sim's default motor limits, the
 SAFE_DAMPING = 0.2                       # posture_controller's default safe_damping [N m s/rad]
 THROTTLE_S = 2.0                         # every node throttles a repeated message to 1 per 2 s
 MS = 1_000_000
-LOOP_TOPICS = '[/joint_states,/effort_controller/commands,/cpg/joint_targets]'
+#: the simulator's wait_for_topics in the loop tests (cpg and controller read its wrenches,
+#: the controller its IMU)
+LOOP_TOPICS = ('/joint_states', '/imu', '/left_foot/wrench:2', '/right_foot/wrench:2',
+               '/effort_controller/commands', '/cpg/joint_targets')
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -733,22 +736,32 @@ def test_live_wrong_type_or_nan_is_rejected_and_the_old_value_kept(procs, ros_no
 
 # ----------------------------------------------------------------------------- stalls, restarts
 
-def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=()):
-    """cpg_node, posture_controller_node and biped_sim_node in sync mode (no recorder)."""
+def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=(), wait_for=()):
+    """cpg_node, posture_controller_node and biped_sim_node in sync mode (no recorder).
+
+    The simulator steps once the loop is connected and each `wait_for` entry (`/topic:N`)
+    too: for its own topics, N readers matched by its writer. A test listening to /clock
+    passes `/clock` (its listener created before): it then gets every tick from the first.
+    """
     cpg = procs(f'cpg{tag}', node_cmd('cpg_generator', 'cpg_node'))
     controller = procs(f'controller{tag}', node_cmd('posture_controller',
                                                     'posture_controller_node',
                                                     *controller_args))
+    topics = '[' + ','.join((*LOOP_TOPICS, *wait_for)) + ']'
     sim = procs(f'sim{tag}', node_cmd('biped_sim', 'biped_sim_node', '-p',
                                       f'duration:={duration}', '-p', 'progress_period:=0.5',
-                                      '-p', f'wait_for_topics:={LOOP_TOPICS}', *sim_args))
+                                      '-p', f'wait_for_topics:={topics}', *sim_args))
     return cpg, controller, sim
 
 
 def test_killed_controller_restarts_and_the_run_completes(procs, ros_node):
-    cpg, controller, sim = start_loop(procs, duration=2.0)
+    # The listener first and /clock in the simulator's wait: the 2 s run cannot end before the
+    # test hears it (with the EventsExecutor it once did, the /clock pair not matched yet).
     listen = Listener(ros_node, ['/clock'])
+    cpg, controller, sim = start_loop(procs, duration=2.0, wait_for=('/clock',))
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.5, 120), sim.text()[-2000:]
+    assert listen.messages('/clock')[0].clock.sec == 0 and \
+        listen.messages('/clock')[0].clock.nanosec == 0, 'the first tick was not heard'
     os.kill(controller.pid, signal.SIGKILL)
     assert controller.wait(10) == -signal.SIGKILL
     killed_at = listen.sim_time()
@@ -781,8 +794,9 @@ def _safe_commands_after(listen, since):
 def test_killed_cpg_gives_the_safe_output_and_the_sim_keeps_stepping(procs, ros_node):
     # The controller's sync_wait_timeout (0.2 s) below the simulator's sync_timeout (1 s):
     # a tick without CPG targets is answered before the simulator re-publishes it.
-    cpg, controller, sim = start_loop(procs, controller_args=('-p', 'sync_wait_timeout:=0.2'))
     listen = Listener(ros_node, ['/clock', '/joint_states', '/effort_controller/commands'])
+    cpg, controller, sim = start_loop(procs, controller_args=('-p', 'sync_wait_timeout:=0.2'),
+                                      wait_for=('/clock', '/joint_states:3'))
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.3, 120), sim.text()[-2000:]
     os.kill(cpg.pid, signal.SIGKILL)
     killed = time.monotonic()
@@ -803,8 +817,9 @@ def test_killed_cpg_with_the_default_wait_keeps_the_sim_stepping(procs, ros_node
     answered only when its timer happened to beat the copy: 1 to 5 ticks in 15 s). Waiting
     from the first copy of each stamp, it answers about once per 1.1 s (8 ticks in 15 s with
     another job on both cores here)."""
-    cpg, controller, sim = start_loop(procs, sim_args=('-p', 'sync_timeout:=0.5'))
     listen = Listener(ros_node, ['/clock'])
+    cpg, controller, sim = start_loop(procs, sim_args=('-p', 'sync_timeout:=0.5'),
+                                      wait_for=('/clock',))
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.3, 120), sim.text()[-2000:]
     os.kill(cpg.pid, signal.SIGKILL)
     sim_at_kill = listen.sim_time()
@@ -893,8 +908,8 @@ def mid_walk_round(procs, ros_node, tmp_path, sig, tag):
     bag = tmp_path / f'bag{tag}'
     recorder = start_recorder(procs, bag, tag)
     assert spin_until(ros_node, lambda: 'recording' in recorder.text(), 60)
-    cpg, controller, sim = start_loop(procs, tag=tag)
     listen = Listener(ros_node, ['/clock'])
+    cpg, controller, sim = start_loop(procs, tag=tag, wait_for=('/clock:2',))  # + recorder
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.3, 120), sim.text()[-2000:]
     results = signal_all([sim, controller, cpg, recorder], sig)
     # the recorder closes the bag in destroy_node, whatever the exit status

@@ -14,8 +14,17 @@ Modes (parameter `mode`):
 - realtime: steps at wall-clock pace and holds the last command; a command older than
   `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would.
 
-In both modes stepping starts once every topic in `wait_for_topics` has a publisher and a
-subscriber (by default /joint_states and /effort_controller/commands: a controller is there).
+In both modes stepping starts once every topic in `wait_for_topics` (`/topic` or `/topic:N`)
+is connected (by default /joint_states and /effort_controller/commands: a controller is
+there), judged where it can be seen for certain:
+- a topic this node publishes: its writer has matched N readers (N default 1), i.e. it sends
+  to them (the writer's own count, not the graph's);
+- a topic this node subscribes to (/effort_controller/commands): the graph shows a publisher
+  and N subscribers, its subscription has matched the publishers, and each publishing node
+  answered a service call made after the subscription, which proves its writer sends to this
+  node (node_support.readiness.PublisherHandshake);
+- any other topic: the graph shows a publisher and N subscribers (N may be 0: a publisher
+  only, e.g. `/recorder_node/ready:0`, the recorder's signal that it receives every topic).
 
 Services: ~/reset (std_srvs/Trigger): the robot back to the home pose; sim time keeps
 counting up (stamps never go backwards), the gait status counters restart.
@@ -50,6 +59,7 @@ from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
 from node_support.executor import run_node
+from node_support.readiness import PublisherHandshake
 from node_support.throttle import ThrottledLog
 
 
@@ -84,8 +94,9 @@ PARAMETER_SPECS = (
     Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
          'and re-publishing the state', 0.01, 60.0),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
-         'start stepping once each of these has a publisher and a subscriber '
-         '(/topic:N: N subscribers)', item=str),
+         'start stepping once each of these is connected: /topic or /topic:N, N >= 0 '
+         'subscribers (default 1); for a topic this node publishes, N readers its writer '
+         'has matched; see the module docstring', item=str),
     Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
          'lower than this above the ground', 0.0, 0.3),
     Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
@@ -176,13 +187,22 @@ class BipedSimNode(Node):
         self.pub_odom = self.create_publisher(Odometry, '/ground_truth/odom', pub_qos)
         self.pub_status = self.create_publisher(GaitStatus, '/gait/status', pub_qos)
         self.pub_clock = self.create_publisher(Clock, '/clock', pub_qos)
-        self.create_subscription(Float64MultiArray, '/effort_controller/commands',
-                                 self._on_command, qos)
+        self.sub_commands = self.create_subscription(
+            Float64MultiArray, '/effort_controller/commands', self._on_command, qos)
         self.create_subscription(Wrench, '~/push', self._on_push, qos)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         self._make_messages()
         self.monitor.reset(self.sim.trunk_position[0], 0)
+        own_publishers = {p.topic_name: p for p in (
+            self.pub_joints, self.pub_imu, self.pub_left, self.pub_right, self.pub_odom,
+            self.pub_status, self.pub_clock)}
+        self._wait_own = [(own_publishers[t], n) for t, n in self._wait_for
+                          if t in own_publishers]
+        self._wait_graph = [(t, n) for t, n in self._wait_for if t not in own_publishers]
+        subscribed = {'/effort_controller/commands': self.sub_commands}
+        self._handshake = PublisherHandshake(
+            self, {t: (subscribed[t], 1) for t, _ in self._wait_for if t in subscribed})
 
         self.create_timer(0.02, self._watchdog)
         if self.mode == 'realtime':
@@ -336,9 +356,9 @@ class BipedSimNode(Node):
         if self.done or self._paused:
             return
         if not self._started:
-            if all(self.count_publishers(topic) > 0 and self.count_subscribers(topic) >= count
-                   for topic, count in self._wait_for):
+            if self._connected():
                 self._started = True
+                self._handshake.close()
                 self._wall_start = time.monotonic()
                 self._rtf_wall, self._rtf_sim = self._wall_start, self.now_ns
                 self._last_command_wall = self._wall_start  # the timeout counts from here
@@ -352,6 +372,14 @@ class BipedSimNode(Node):
             self._log.warning('timeout', f'no command for {waited:.2f} s after the state of t = '
                               f'{self.now_ns * 1e-9:.3f} s; waiting, state re-published')
             self._publish_state()
+
+    def _connected(self) -> bool:
+        """Whether every topic of `wait_for_topics` is connected (see the module docstring)."""
+        return (all(pub.get_subscription_count() >= count for pub, count in self._wait_own)
+                and all(self.count_publishers(topic) > 0
+                        and self.count_subscribers(topic) >= count
+                        for topic, count in self._wait_graph)
+                and self._handshake.check())
 
     def _realtime_tick(self) -> None:
         if self.done or self._paused or not self._started:

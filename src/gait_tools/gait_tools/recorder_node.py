@@ -14,6 +14,15 @@ Parameters:
 All four are read once at start-up, so they are read-only: `ros2 param set` is refused. A bad
 start-up value exits with status 2 and one line naming the parameter, the value and what is
 allowed; SIGINT or SIGTERM finalise the bag and exit with status 0.
+
+Readiness: once every recorded topic has a publisher that really sends to the recorder (its
+subscription matched, and the publishing node answered a service call made after the
+subscriptions: node_support.readiness.PublisherHandshake, which says why that is enough), the
+recorder logs `ready: ...` and creates the publisher ~/ready (std_msgs/Empty, reliable,
+transient local, one message). A simulator started with `/recorder_node/ready:0` in its
+`wait_for_topics` (as scripts/walk does) does not step before that, so the bag holds the first
+tick of every topic. A topic that never gets a publisher keeps the recorder from being ready;
+it records all the same.
 """
 from __future__ import annotations
 
@@ -22,11 +31,13 @@ import sys
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Empty
 
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.parameters import ParameterError, Spec
+from node_support.readiness import PublisherHandshake
 
 PARAMETER_SPECS = (
     Spec('output', str, '', '', 'bag folder to create (must not exist)'),
@@ -71,6 +82,25 @@ class RecorderNode(Node):
             for topic, msgtype in selected.items()
         ]
         self.get_logger().info(f'recording {len(selected)} topics to {output} ({storage})')
+        self.ready_publisher = None
+        self._handshake = PublisherHandshake(
+            self, {topic: (sub, 1) for topic, sub in zip(selected, self._subs)})
+        self._ready_timer = self.create_timer(0.02, self._check_ready)
+
+    def _check_ready(self) -> None:
+        """Until ready: whether every recorded topic's publishers send to the recorder."""
+        if not self._handshake.check():
+            return
+        self._ready_timer.cancel()
+        self.destroy_timer(self._ready_timer)
+        self._handshake.close()
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.ready_publisher = self.create_publisher(Empty, '~/ready', latched)
+        self.ready_publisher.publish(Empty())
+        self.get_logger().info(f'ready: every recorded topic is matched, publishers '
+                               f'{sorted(self._handshake.answered)} answered')
 
     def _callback(self, topic: str):
         write = self.writer.write
