@@ -1,35 +1,30 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's default single-threaded executor, one instance reused for the whole run, unless the
-environment variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental
-EventsExecutor (``single``, the default, or unset: SingleThreadedExecutor; anything else is
-refused like a bad start-up parameter, exit 2). The EventsExecutor costs much less per
-message (the sync graph at 0.56 x real time against 0.30 x, 2.38 ms of CPU per tick in all
-against 5.56), but it is not the default, because the graph tests then fail now and then
-(test_killed_controller_restarts_and_the_run_completes: 1 of 10 runs, and a batch run with
--x failed its first; one full suite: one test_walk failure). Measured 2026-12-13 (rclpy 7.1.6,
-Fast DDS 2.14.5), the cause is not an EventsExecutor bug. It is DDS discovery at start-up,
-which both executors share:
+rclpy's experimental EventsExecutor, one instance reused for the whole run, unless the
+environment variable NODE_SUPPORT_EXECUTOR=single selects rclpy's SingleThreadedExecutor
+(``events``, the default, or unset: EventsExecutor; anything else is refused like a bad
+start-up parameter, exit 2). The EventsExecutor costs much less per message: the sync graph
+ran at 0.54 x real time against 0.27 x, 2.38 ms of CPU per tick in all against 5.83 (an A/B run
+by run on this 2-core machine, see the top-level README, Performance).
 
-- rclpy's EventsExecutor timers fire (the simulator logged `graph ready` in each of 30
-  three-node starts and in every failed test), so the loop does start.
-- A participant that was already running (the test's driver node, or the recorder under
-  scripts/walk) often sees the nodes started after it only about 3.5 s after it was
-  created itself, however early they came up. Fast DDS's periodic participant announcement
-  (every 3 s by default) completes the match; the first announcements do not. The delay is
-  the same with both executors, and it also happens with no loop running and with the UDP
-  transport only. With a 0.25 s announcement period on every participant it falls to
-  about 0.25 s.
-- The simulator's readiness check (`wait_for_topics`) sees only its own side of the graph:
-  its subscriber counts say nothing about whether the cpg's and the controller's writers
-  have matched the recorder's or the test's readers. A faster loop just runs further
-  before the late pairs match: test_killed_controller runs 2 s of sim time, which the
-  EventsExecutor got through before the test's /clock listener had matched the simulator
-  (the simulator log shows `duration reached`); a scripts/walk bag lost the first 987
-  /cpg/joint_targets, /cpg/state and commands while every simulator topic was complete.
-  With /clock added to that test's wait_for_topics (a copy of the test), 10 of 10 passed with
-  the EventsExecutor. The same race with the default executor may be what lost the 741 CPG
-  targets once (commit 906bd33; not reproduced).
+Until 2026-12-13 it was opt-in, because graph tests failed now and then with it. The cause was
+DDS discovery at start-up, which both executors share, not the executor: a participant running
+before the others (a test's node, the recorder) often met them only at Fast DDS's periodic
+participant announcement, about 3.5 s after it started, and the simulator's readiness check saw
+only its own side of the graph, so a faster loop ran further before the late pairs matched (a
+2 s test run ended before the test heard /clock; a bag lacked the first 987 CPG targets). Two
+changes removed the race rather than its timing, and with them the EventsExecutor became the
+default:
+
+- readiness is judged where it can be seen: biped_sim_node counts the readers its own writers
+  have matched, and for the topics it subscribes to it waits until each publishing node has
+  answered a service call (node_support.readiness.PublisherHandshake, which says why that
+  proves the publisher sends to it); the recorder does the same for every topic it records and
+  then creates ~/ready, which scripts/walk's simulator waits for; tests wait for their own
+  listeners the same way;
+- scripts/env.sh exports a Fast DDS profile (scripts/fastdds_profile.xml) with a 0.25 s
+  participant announcement period, so the late pairs meet within about 0.25 s; it only makes
+  the wait shorter, the checks above make it correct.
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
@@ -60,9 +55,10 @@ from rclpy.signals import SignalHandlerOptions
 
 from node_support.parameters import ParameterError
 
-#: environment variable naming the executor: 'single' (default) or 'events'
+#: environment variable naming the executor: 'events' (default) or 'single'
 EXECUTOR_ENV = 'NODE_SUPPORT_EXECUTOR'
-EXECUTORS = ('single', 'events')
+EXECUTORS = ('events', 'single')
+DEFAULT_EXECUTOR = 'events'
 EXIT_OK = 0
 EXIT_BAD_PARAMETER = 2
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -91,9 +87,9 @@ def install_stop_handlers() -> StopRequest:
 
 
 def make_executor(context, kind: str | None = None):
-    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'single')."""
+    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'events')."""
     if kind is None:
-        kind = os.environ.get(EXECUTOR_ENV, '') or 'single'
+        kind = os.environ.get(EXECUTOR_ENV, '') or DEFAULT_EXECUTOR
     if kind == 'single':
         return SingleThreadedExecutor(context=context)
     if kind == 'events':

@@ -16,18 +16,21 @@ def context():
     rclpy.try_shutdown(context=ctx)
 
 
-def test_default_is_the_single_threaded_executor(context, monkeypatch):
-    monkeypatch.delenv(EXECUTOR_ENV, raising=False)
+@pytest.mark.parametrize('value', [None, ''])
+def test_default_is_the_events_executor(context, monkeypatch, value):
+    if value is None:
+        monkeypatch.delenv(EXECUTOR_ENV, raising=False)
+    else:
+        monkeypatch.setenv(EXECUTOR_ENV, value)
     executor = make_executor(context)
-    assert isinstance(executor, SingleThreadedExecutor)
+    assert type(executor).__name__ == 'EventsExecutor'
     executor.shutdown()
 
 
-def test_events_selects_the_events_executor(context, monkeypatch):
-    monkeypatch.setenv(EXECUTOR_ENV, 'events')
+def test_single_selects_the_single_threaded_executor(context, monkeypatch):
+    monkeypatch.setenv(EXECUTOR_ENV, 'single')
     executor = make_executor(context)
-    assert not isinstance(executor, SingleThreadedExecutor)
-    assert type(executor).__name__ == 'EventsExecutor'
+    assert isinstance(executor, SingleThreadedExecutor)
     executor.shutdown()
 
 
