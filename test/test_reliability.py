@@ -747,7 +747,7 @@ def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=(), wai
     controller = procs(f'controller{tag}', node_cmd('posture_controller',
                                                     'posture_controller_node',
                                                     *controller_args))
-    topics = '[' + ','.join((*LOOP_TOPICS, *wait_for)) + ']'
+    topics = '[' + ','.join(f"'{t}'" for t in (*LOOP_TOPICS, *wait_for)) + ']'  # YAML
     sim = procs(f'sim{tag}', node_cmd('biped_sim', 'biped_sim_node', '-p',
                                       f'duration:={duration}', '-p', 'progress_period:=0.5',
                                       '-p', f'wait_for_topics:={topics}', *sim_args))
