@@ -224,7 +224,7 @@ def main(argv=None) -> int:
     parser.add_argument('--period-seconds', type=float, default=5.0)
     parser.add_argument('--executor', default=None, choices=('single', 'events'),
                         help="node_support's executor for every graph run (default: "
-                             "$NODE_SUPPORT_EXECUTOR, else single)")
+                             "$NODE_SUPPORT_EXECUTOR, else events)")
     parser.add_argument('--graph-only', action='store_true',
                         help='only the sync graph at 1 ms (RTF, ticks/s, CPU per tick), '
                              'once per executor in --executors, --repeat rounds')
@@ -236,7 +236,8 @@ def main(argv=None) -> int:
         return graph_ab(args)
     executor = args.executor
     rows = []
-    print(f"executor: {executor or os.environ.get('NODE_SUPPORT_EXECUTOR') or 'single'}; "
+    from node_support.executor import DEFAULT_EXECUTOR
+    print(f"executor: {executor or os.environ.get('NODE_SUPPORT_EXECUTOR') or DEFAULT_EXECUTOR}; "
           f'{load()} at the start', file=sys.stderr, flush=True)
 
     def row(what, value, target=''):
