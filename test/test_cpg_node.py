@@ -79,3 +79,15 @@ def test_live_tonic_input_change_and_rejection(spawn, ros_node):
     assert get_parameter(ros_node, 'cpg_node', 'tonic_input') == 6.0
     read_only = set_parameters(ros_node, 'cpg_node', [Parameter('tau_membrane', value=0.2)])
     assert not read_only[0].successful
+
+
+def test_ready_appears_only_once_its_writers_have_matched_the_readers(spawn, ros_node):
+    """ready_when_matched: /cpg_node/ready is created once /cpg/state's writer matched 1
+    reader (the test's, created after the node is up), not before."""
+    proc = spawn(NODE + ['--ros-args', '-p', "ready_when_matched:=['/cpg/state:1']"])
+    assert spin_until(ros_node, lambda: ros_node.count_publishers('/cpg/state') > 0, 60)
+    assert not spin_until(ros_node, lambda: ros_node.count_publishers('/cpg_node/ready') > 0,
+                          1.5), 'ready before any reader of /cpg/state'
+    ros_node.create_subscription(CpgState, '/cpg/state', lambda m: None, QoSProfile(depth=10))
+    assert spin_until(ros_node, lambda: ros_node.count_publishers('/cpg_node/ready') > 0, 30)
+    assert proc.poll() is None

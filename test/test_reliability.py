@@ -51,9 +51,10 @@ SAFE_DAMPING = 0.2                       # posture_controller's default safe_dam
 THROTTLE_S = 2.0                         # every node throttles a repeated message to 1 per 2 s
 MS = 1_000_000
 #: the simulator's wait_for_topics in the loop tests (cpg and controller read its wrenches,
-#: the controller its IMU)
+#: the controller its IMU; cpg_node is ready once its targets' writer has matched the
+#: controller)
 LOOP_TOPICS = ('/joint_states', '/imu', '/left_foot/wrench:2', '/right_foot/wrench:2',
-               '/effort_controller/commands', '/cpg/joint_targets')
+               '/effort_controller/commands', '/cpg_node/ready:0')
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -613,6 +614,9 @@ STARTUP_CASES = {
     'cpg_wrong_type': ('cpg_generator', 'cpg_node', ['-p', 'tonic_input:=abc'],
                        ['tonic_input', 'abc', '0.0', '50.0']),
     'cpg_mode_wrong_type': ('cpg_generator', 'cpg_node', ['-p', 'mode:=5'], ['mode', '5']),
+    'cpg_ready_for_a_topic_it_does_not_publish': (
+        'cpg_generator', 'cpg_node', ['-p', "ready_when_matched:=['/imu:2']"],
+        ['ready_when_matched', '/imu', '/cpg/joint_targets', '/cpg/state']),
     'controller_node_only_out_of_range': ('posture_controller', 'posture_controller_node',
                                           ['-p', 'input_timeout:=0.0'],
                                           ['input_timeout', '0.0', '60']),
@@ -743,7 +747,8 @@ def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=(), wai
     too: for its own topics, N readers matched by its writer. A test listening to /clock
     passes `/clock` (its listener created before): it then gets every tick from the first.
     """
-    cpg = procs(f'cpg{tag}', node_cmd('cpg_generator', 'cpg_node'))
+    cpg = procs(f'cpg{tag}', node_cmd('cpg_generator', 'cpg_node', '-p',
+                                      "ready_when_matched:=['/cpg/joint_targets:1']"))
     controller = procs(f'controller{tag}', node_cmd('posture_controller',
                                                     'posture_controller_node',
                                                     *controller_args))

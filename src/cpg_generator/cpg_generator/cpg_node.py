@@ -19,6 +19,12 @@ field; the CPG is not advanced and the previous targets are re-sent. A stamp gap
 MAX_STEP_DT either way (a stalled or restarted publisher) is not integrated: the new stamp
 becomes the time base, with a throttled warning.
 
+Readiness (parameter `ready_when_matched`, entries `/cpg/joint_targets:N`, `/cpg/state:N`):
+once each of those writers has matched N readers (its own count: it sends to them from then
+on), the node creates ~/ready (std_msgs/Empty, transient local), which a simulator started
+with `/cpg_node/ready:0` in its `wait_for_topics` waits for (scripts/walk does), so the first
+targets reach the controller and the recorder. Empty (the default): ~/ready at once.
+
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
 the tonic input, the feedback gains, the standing angles and the output gains and offsets
 can be changed while running (`ros2 param set`), the others need a restart (use a preset:
@@ -42,6 +48,7 @@ from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
 from node_support.executor import run_node
+from node_support.readiness import announce_ready, parse_topic_counts, writers_matched
 from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
 
@@ -59,7 +66,12 @@ NODE_SPECS = (
     spec_params.Spec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
                      'a leg is in stance (its feedback active) when its foot normal force '
                      'exceeds this', 0.0, 1000.0),
+    spec_params.Spec('ready_when_matched', list, [], '',
+                     'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
+                     'create ~/ready once each writer has matched N readers; empty: at once',
+                     item=str),
 )
+OWN_TOPICS = ('/cpg/joint_targets', '/cpg/state')
 
 
 def _validate(name, value):
@@ -89,6 +101,16 @@ class CpgNode(Node):
                 'r_hip, r_knee order)')
         self.mode = node_values['mode']
         self.stance_force = node_values['stance_force_threshold']
+        try:
+            ready_when = parse_topic_counts(node_values['ready_when_matched'],
+                                            'ready_when_matched')
+        except ValueError as exc:
+            raise spec_params.ParameterError(str(exc)) from exc
+        unknown = [topic for topic, _ in ready_when if topic not in OWN_TOPICS]
+        if unknown:
+            raise spec_params.ParameterError(
+                f'ready_when_matched names {unknown}: only {list(OWN_TOPICS)} are '
+                'published here')
 
         self._pairing = StampPairing(INPUTS, primary='joint_states')
         self._index_names = None
@@ -113,9 +135,23 @@ class CpgNode(Node):
                                  self._on_input('left_wrench'), qos)
         self.create_subscription(WrenchStamped, '/right_foot/wrench',
                                  self._on_input('right_wrench'), qos)
+        own = {'/cpg/joint_targets': self.pub_targets, '/cpg/state': self.pub_state}
+        self._ready_when = [(own[topic], count) for topic, count in ready_when]
+        self.ready_publisher = None
+        self._ready_timer = self.create_timer(0.02, self._check_ready)
         self.get_logger().info(
             f'mode={self.mode} joint_names={self.joint_names} stance_force_threshold='
             f'{self.stance_force} N ' + ' '.join(f'{k}={v}' for k, v in values.items()))
+
+    def _check_ready(self) -> None:
+        """Until ready: whether the writers named in ready_when_matched have their readers."""
+        if not writers_matched(self._ready_when):
+            return
+        self.destroy_timer(self._ready_timer)
+        self.ready_publisher = announce_ready(self)
+        self.get_logger().info('ready: ' + (', '.join(
+            f'{pub.topic_name} matched {pub.get_subscription_count()} readers (>= {count})'
+            for pub, count in self._ready_when) or 'nothing to wait for'))
 
     def _validate_live(self, name, value):
         if name not in parameter_names(self.cpg.model):

@@ -31,13 +31,12 @@ import sys
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Empty
 
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.parameters import ParameterError, Spec
-from node_support.readiness import PublisherHandshake
+from node_support.readiness import PublisherHandshake, announce_ready
 
 PARAMETER_SPECS = (
     Spec('output', str, '', '', 'bag folder to create (must not exist)'),
@@ -94,11 +93,7 @@ class RecorderNode(Node):
         self._ready_timer.cancel()
         self.destroy_timer(self._ready_timer)
         self._handshake.close()
-        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.ready_publisher = self.create_publisher(Empty, '~/ready', latched)
-        self.ready_publisher.publish(Empty())
+        self.ready_publisher = announce_ready(self)
         self.get_logger().info(f'ready: every recorded topic is matched, publishers '
                                f'{sorted(self._handshake.answered)} answered')
 

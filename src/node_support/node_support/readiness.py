@@ -28,6 +28,12 @@ of the three writers had matched, never before.
 Ready means, for each topic: at least `min_publishers` matched publishers (reader side), every
 publisher on the graph belongs to a known node, and each of those nodes (other than this one)
 answered a request.
+
+The writer's side, where the writer's node can be changed, is simpler: its own
+``get_subscription_count()`` is exact (:func:`writers_matched`). :func:`announce_ready` creates
+the latched ``~/ready`` (std_msgs/Empty) that a node raises once its condition holds, for a
+simulator's ``wait_for_topics`` (``/<node>/ready:0``): recorder_node (every recorded topic
+reaches it) and cpg_node (its writers have matched the readers named in `ready_when_matched`).
 """
 from __future__ import annotations
 
@@ -37,6 +43,39 @@ from rcl_interfaces.srv import GetParameters
 
 #: node name rmw reports for an endpoint whose node is not known (yet)
 UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
+
+
+def parse_topic_counts(entries, parameter: str) -> list[tuple[str, int]]:
+    """`/topic` or `/topic:N` (N >= 0, default 1) entries as (topic, N); ValueError naming
+    `parameter` and the entry otherwise."""
+    parsed = []
+    for entry in entries:
+        topic, _, count = str(entry).partition(':')
+        if not topic.startswith('/') or (count and not count.isdigit()):
+            raise ValueError(f'{parameter} entry {entry!r}: expected /topic or /topic:N '
+                             '(N >= 0)')
+        parsed.append((topic, int(count or 1)))
+    return parsed
+
+
+def writers_matched(publishers) -> bool:
+    """Whether each (publisher, N) has matched at least N readers (the writer's own count)."""
+    return all(publisher.get_subscription_count() >= count for publisher, count in publishers)
+
+
+def announce_ready(node):
+    """Create ``~/ready`` (std_msgs/Empty, reliable, transient local, depth 1) and publish once.
+
+    Its existence on the graph is the signal (``wait_for_topics`` entry ``/<node>/ready:0``);
+    the one latched message is for a listener that wants a message."""
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Empty
+    latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    publisher = node.create_publisher(Empty, '~/ready', latched)
+    publisher.publish(Empty())
+    return publisher
 
 
 def node_path(namespace: str, name: str) -> str:
