@@ -20,11 +20,16 @@ default:
   have matched, and for the topics it subscribes to it waits until each publishing node has
   answered a service call (node_support.readiness.PublisherHandshake, which says why that
   proves the publisher sends to it); the recorder does the same for every topic it records and
-  then creates ~/ready, which scripts/walk's simulator waits for; tests wait for their own
-  listeners the same way;
+  then creates ~/ready, cpg_node creates ~/ready once its writers have matched the readers
+  named in `ready_when_matched`, and scripts/walk's simulator waits for both; tests put the
+  topics they listen to in the simulator's wait;
 - scripts/env.sh exports a Fast DDS profile (scripts/fastdds_profile.xml) with a 0.25 s
   participant announcement period, so the late pairs meet within about 0.25 s; it only makes
   the wait shorter, the checks above make it correct.
+
+With both, test_killed_controller_restarts_and_the_run_completes passed 20 of 20 in each of
+three batches, test_reliability.py twice, test_walk.py three times, the full suite and a
+fresh-clone CI run, all with the EventsExecutor (2026-12-13).
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
