@@ -1,28 +1,29 @@
-# Preset found by gait_search (gait_tools.gait_search); written 2026-12-13 10:05 UTC by:
-#   gait_search --trials 0 --storage sqlite:////tmp/gs/search.db --study main5 --trial 261 --out
-#       src/cpg_generator/config/default.yaml --note 'trial 261 (not the best score) was chosen
-#       with bench/walking_envelope.py --quick on held-out seeds and push times, 2026-12-13 10:00
-#       UTC: level 20 s 0.120 m/s (best trial 193: 0.089; main6'"'"'s best: 0.089; the previous
-#       default, main4'"'"'s best: 0.095), no fall on +-5 and +-10 deg (193 falls on -10 deg),
-#       pushes 34/40 survived (193: 37/40, previous default 30/40).'
+# Preset found by gait_search (gait_tools.gait_search); written 2026-12-13 12:52 UTC by:
+#   gait_search --trials 0 --storage sqlite:////tmp/gs/search.db --study main8 --trial 6 --out
+#       src/cpg_generator/config/default.yaml --note 'trial 6 (a warm-start point from main7,
+#       score +1.909; the best, trial 154, +1.970) was chosen with bench/walking_envelope.py on
+#       held-out runs, 2026-12-13 12:35-12:47 UTC: of the six best trials screened (60 s level,
+#       the 10 deg V with 1 m and 2 m downhill, +10 deg for 60 s, -10 and +5 deg, 5 mm uneven seed
+#       4, three 0.6 N s pushes), trials 6 and 5 survived every run and trial 6 walked level
+#       ground at 0.106 m/s (trial 5: 0.101, trial 154: 0.096, below the 0.10 target); the full
+#       envelope of trial 6 then met every walking target.'
 # A ROS 2 params file for cpg_node and posture_controller_node (--ros-args --params-file
 #     default.yaml) and gait_eval (--params default.yaml).
 # Base preset: thesis. Keys commented "searched", "derived" or "fixed" were set by the search, the
 #     others are the base's.
 # Objective: mean of the rollout scores (gait_tools.gait_search.rollout_score) over level,
-#     slope_down10, slope_up10, slope_down_up, slope_down5, slope_up5, uneven_s1, push_forward, 12
-#     s each.
-# Trial 261 of study 'main5' (283 complete trials; the best scores +1.7497), score +1.6469; its
+#     slope_down10, slope_up10, slope_down_up, slope_down_up_long, uneven_s1, push_forward, 30 s
+#     each.
+# Trial 6 of study 'main8' (207 complete trials; the best scores +1.9704), score +1.9086; its
 #     rollouts:
-#   level          no fall         +1.49 m +0.124 m/s cv 0.598 CPG 2.45 Hz score +2.08
-#   slope_down10   no fall         +1.19 m +0.099 m/s cv 0.819 CPG 2.46 Hz score +1.98
-#   slope_up10     no fall         +0.24 m +0.020 m/s cv 0.650 CPG 2.47 Hz score +0.40
-#   slope_down_up  no fall         +0.86 m +0.071 m/s cv 1.048 CPG 2.67 Hz score +1.43
-#   slope_down5    no fall         +1.33 m +0.111 m/s cv 0.483 CPG 2.32 Hz score +2.04
-#   slope_up5      no fall         +0.98 m +0.082 m/s cv 0.287 CPG 2.66 Hz score +1.64
-#   uneven_s1      no fall         +0.92 m +0.076 m/s cv 0.791 CPG 2.71 Hz score +1.53
-#   push_forward   no fall         +1.49 m +0.124 m/s cv 0.639 CPG 2.45 Hz score +2.08
-# Isolated CPG (no feedback): 2.660 Hz, hip target +-0.470 rad, knee +-0.298 rad (before the joint
+#   level          no fall         +3.15 m +0.105 m/s cv 0.002 CPG 2.16 Hz score +3.00
+#   slope_down10   no fall         +1.85 m +0.062 m/s cv 0.076 CPG 2.08 Hz score +1.38
+#   slope_up10     no fall         +1.45 m +0.048 m/s cv 0.122 CPG 1.97 Hz score +0.97
+#   slope_down_up  no fall         +1.59 m +0.053 m/s cv 0.201 CPG 2.01 Hz score +1.06
+#   slope_down_up_long no fall         +1.80 m +0.060 m/s cv 0.159 CPG 2.08 Hz score +1.20
+#   uneven_s1      no fall         +3.10 m +0.103 m/s cv 0.024 CPG 2.15 Hz score +2.77
+#   push_forward   no fall         +3.14 m +0.105 m/s cv 0.003 CPG 2.16 Hz score +2.98
+# Isolated CPG (no feedback): 2.650 Hz, hip target +-0.447 rad, knee +-0.201 rad (before the joint
 #     limits).
 # How it was found (search runs, oldest first; warm starts seed a new study with the previous
 #     study's best points):
@@ -60,47 +61,73 @@
 #           --duration 12 --warm-start main4 --warm-start-trials 10 --out /tmp/gs/main5.yaml
 #       note: stopped by hand (Ctrl-C) after 1895 s to add slope_lean_gain (search space v5, study
 #           main6); provenance recorded afterwards
-# Note: trial 261 (not the best score) was chosen with bench/walking_envelope.py --quick on
-#     held-out seeds and push times, 2026-12-13 10:00 UTC: level 20 s 0.120 m/s (best trial 193:
-#     0.089; main6's best: 0.089; the previous default, main4's best: 0.095), no fall on +-5 and
-#     +-10 deg (193 falls on -10 deg), pushes 34/40 survived (193: 37/40, previous default 30/40).
+#   study 'main7' (search space v6, rollouts
+#       level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
+#       of 20.0 s):
+#     340 trials, 2713 s wall, seed 7, 2 jobs, tpe, finished 2026-12-13 12:05 UTC, warm start from
+#         'main5'
+#       gait_search --trials 5000 --timeout 2700 --jobs 2 --seed 7 --storage
+#           sqlite:////tmp/gs/search.db --study main7 --scenarios
+#           level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
+#           --duration 20 --warm-start main5 --warm-start-trials 20 --startup-trials 20 --out
+#           /tmp/gs/main7.yaml
+#   study 'main8' (search space v7, rollouts
+#       level,slope_down10,slope_up10,slope_down_up,slope_down_up_long,uneven_s1,push_forward of
+#       30.0 s):
+#     207 trials, 2719 s wall, seed 8, 2 jobs, tpe, finished 2026-12-13 12:51 UTC, warm start from
+#         'main7'
+#       gait_search --trials 5000 --timeout 2700 --jobs 2 --seed 8 --storage
+#           sqlite:////tmp/gs/search.db --study main8 --scenarios
+#           level,slope_down10,slope_up10,slope_down_up,slope_down_up_long,uneven_s1,push_forward
+#           --duration 30 --warm-start main7 --warm-start-trials 20 --startup-trials 20 --out
+#           /tmp/gs/main8.yaml
+# Note: trial 6 (a warm-start point from main7, score +1.909; the best, trial 154, +1.970) was
+#     chosen with bench/walking_envelope.py on held-out runs, 2026-12-13 12:35-12:47 UTC: of the
+#     six best trials screened (60 s level, the 10 deg V with 1 m and 2 m downhill, +10 deg for 60
+#     s, -10 and +5 deg, 5 mm uneven seed 4, three 0.6 N s pushes), trials 6 and 5 survived every
+#     run and trial 6 walked level ground at 0.106 m/s (trial 5: 0.101, trial 154: 0.096, below
+#     the 0.10 target); the full envelope of trial 6 then met every walking target.
 
 cpg_node:
   ros__parameters:
     model: matsuoka                          # fixed by gait_search; base matsuoka
     tonic_input: 1.0                         # fixed by gait_search; base 5.0
-    tau_membrane: 0.04560116110671666        # derived: from cpg_frequency_hz (probe); base 0.15
-    tau_adaptation: 0.05748064701692364      # derived: adaptation_time_ratio * tau_membrane; base 0.1
-    adaptation_gain: 4.34242097549166        # searched [1.5, 6]; base 3.0
-    w_extensor_flexor: 2.355825672229741     # derived: w_extensor_flexor_fraction between 1 + tau/tau' and 1 + beta; base 2.0
-    w_hip_knee: 2.13491526232478             # searched [0, 2.5]; base 1.0
-    w_left_right: 2.2370569905616073         # searched [0.25, 4]; base 2.0
+    tau_membrane: 0.05812187777251009        # derived: from cpg_frequency_hz (probe); base 0.15
+    tau_adaptation: 0.06540111703081336      # derived: adaptation_time_ratio * tau_membrane; base 0.1
+    adaptation_gain: 5.108219820765622       # searched [1.5, 6]; base 3.0
+    w_extensor_flexor: 2.6648375662404598    # derived: w_extensor_flexor_fraction between 1 + tau/tau' and 1 + beta; base 2.0
+    w_hip_knee: 2.0773611147239395           # searched [0, 2.5]; base 1.0
+    w_left_right: 2.1505963432175745         # searched [0.25, 4]; base 2.0
     w_knee_left_right: 0.0                   # fixed by gait_search; base 0.0
     adaptation_source: output                # fixed by gait_search; base output
-    feedback_hip_position_gain: 2.4126778894608023 # searched [0, 4]; base 0.2
-    feedback_hip_velocity_gain: 0.07417602046680494 # searched [0, 0.3]; base 0.2
-    feedback_knee_position_gain: 0.6586058949510335 # searched [0, 2]; base 0.5
-    feedback_knee_velocity_gain: 0.17242615281518694 # searched [0, 0.3]; base 0.5
-    standing_hip_angle: -0.10581343395994336 # derived: = output_offset_hip; base 0.0
-    standing_knee_angle: 0.23218383012277588 # derived: = output_offset_knee; base 0.0
-    output_gain_hip: 1.2061888580059843      # derived: from hip_amplitude_rad (probe); base 1.0
-    output_gain_knee: 0.9324200052869847     # derived: from knee_amplitude_rad (probe); base 1.0
-    output_offset_hip: -0.10581343395994336  # searched [-0.25, 0.15]; base 0.0
-    output_offset_knee: 0.23218383012277588  # searched [0, 0.6]; base 0.0
+    feedback_hip_position_gain: 3.0765928095252426 # searched [0, 4]; base 0.2
+    feedback_hip_velocity_gain: 0.09764725032895785 # searched [0, 0.3]; base 0.2
+    feedback_knee_position_gain: 0.15834117556190533 # searched [0, 2]; base 0.5
+    feedback_knee_velocity_gain: 0.2936952265637361 # searched [0, 0.3]; base 0.5
+    standing_hip_angle: -0.18958968805997917 # derived: = output_offset_hip; base 0.0
+    standing_knee_angle: 0.31855046248369323 # derived: = output_offset_knee; base 0.0
+    output_gain_hip: 1.2717298617500299      # derived: from hip_amplitude_rad (probe); base 1.0
+    output_gain_knee: 0.6777856996317572     # derived: from knee_amplitude_rad (probe); base 1.0
+    output_offset_hip: -0.18958968805997917  # searched [-0.25, 0.15]; base 0.0
+    output_offset_knee: 0.31855046248369323  # searched [0, 0.6]; base 0.0
     integration_max_step: 0.002              # base 0.002
 
 posture_controller_node:
   ros__parameters:
-    hip_kp: 31.074367362273254               # searched [20, 400]; base 300.0
-    hip_kd: 3.9258475827477466               # searched [0.3, 15]; base 10.0
-    knee_kp: 111.72608536755533              # searched [5, 200]; base 20.0
-    knee_kd: 0.3847672867831432              # searched [0.1, 8]; base 0.5
-    ankle_kp: 21.08475044388474              # searched [2, 100]; base 50.0
-    ankle_kd: 0.054442696324736195           # searched [0.01, 5]; base 1.0
-    ankle_trunk_kp: 32.016237939088576       # searched [0, 60]; base 25.0
-    ankle_trunk_kd: 0.8949586122370408       # searched [0, 5]; base 1.0
+    hip_kp: 31.740287632717152               # searched [20, 400]; base 300.0
+    hip_kd: 6.422689585470506                # searched [0.3, 15]; base 10.0
+    knee_kp: 146.9248931408085               # searched [5, 200]; base 20.0
+    knee_kd: 0.35487691187316267             # searched [0.1, 8]; base 0.5
+    ankle_kp: 13.882174074646558             # searched [2, 100]; base 50.0
+    ankle_kd: 0.07356258316760217            # searched [0.01, 5]; base 1.0
+    ankle_trunk_kp: 33.49720911809053        # searched [0, 60]; base 25.0
+    ankle_trunk_kd: 1.128918786923924        # searched [0, 5]; base 1.0
     hip_roll_kp: 100.0                       # base 100.0
     hip_roll_kd: 1.0                         # base 1.0
     ankle_roll_kp: 200.0                     # base 200.0
     ankle_roll_kd: 2.0                       # base 2.0
-    ground_pitch_adaptation: 0.24740895064546933 # searched [0, 1]; not in base
+    ground_pitch_adaptation: 0.1630126150901297 # searched [0, 1]; not in base
+    slope_lean_gain: 0.1407191572683136      # searched [0, 1.5]; not in base
+    uphill_hip_flexion_gain: 1.9520203140836088 # searched [0, 2]; not in base
+    uphill_knee_flexion_gain: 1.6500532435489919 # searched [0, 3]; not in base
+    heading_gain: 0.3612873126545228         # searched [0, 0.5]; not in base
