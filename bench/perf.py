@@ -224,7 +224,7 @@ def main(argv=None) -> int:
     parser.add_argument('--period-seconds', type=float, default=5.0)
     parser.add_argument('--executor', default=None, choices=('single', 'events'),
                         help="node_support's executor for every graph run (default: "
-                             "$NODE_SUPPORT_EXECUTOR, else events)")
+                             "$NODE_SUPPORT_EXECUTOR, else single)")
     parser.add_argument('--graph-only', action='store_true',
                         help='only the sync graph at 1 ms (RTF, ticks/s, CPU per tick), '
                              'once per executor in --executors, --repeat rounds')

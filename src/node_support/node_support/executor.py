@@ -1,20 +1,29 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's experimental EventsExecutor, one instance reused for the whole run, unless the
-environment variable NODE_SUPPORT_EXECUTOR=single selects rclpy's SingleThreadedExecutor
-(``events``, the default, or unset: EventsExecutor; anything else is refused like a bad
-start-up parameter, exit 2). The EventsExecutor costs much less per message: the sync graph
-ran at 0.54 x real time against 0.27 x, 2.38 ms of CPU per tick in all against 5.83 (an A/B run
-by run on this 2-core machine, see the top-level README, Performance).
+rclpy's SingleThreadedExecutor, one instance reused for the whole run, unless the environment
+variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental EventsExecutor (``single``,
+the default, or unset: SingleThreadedExecutor; anything else is refused like a bad start-up
+parameter, exit 2). The EventsExecutor costs much less per message: the sync graph ran at 0.54 x
+real time against 0.27 x, 2.38 ms of CPU per tick in all against 5.83 (an A/B run by run on
+this 2-core machine, see the top-level README, Performance).
 
-Until 2026-12-13 it was opt-in, because graph tests failed now and then with it. The cause was
+It is opt-in because of a shutdown hang seen once with it: in a fresh-clone CI run
+(2026-12-13 13:00 UTC, test_every_idle_node_exits_0_on_sigint_and_the_bag_is_finalised) an idle
+cpg_node logged "SIGINT received: shutting down", i.e. its spin loop and the executor's
+shutdown had returned, and was still running 30 s later, in destroy_node or rclpy's shutdown.
+Not reproduced since (the same test 36 times, 120 standalone start-SIGINT cycles of the four
+nodes, with and without two CPU burners), so its cause is not known; no such hang has been
+seen with the SingleThreadedExecutor. A node that does not stop on Ctrl-C is a safety defect,
+so the default is the executor without it until the hang is understood.
+
+Until 2026-12-13 graph tests also failed now and then with it at start-up. The cause was
 DDS discovery at start-up, which both executors share, not the executor: a participant running
 before the others (a test's node, the recorder) often met them only at Fast DDS's periodic
 participant announcement, about 3.5 s after it started, and the simulator's readiness check saw
 only its own side of the graph, so a faster loop ran further before the late pairs matched (a
 2 s test run ended before the test heard /clock; a bag lacked the first 987 CPG targets). Two
 changes removed the race rather than its timing, and with them the EventsExecutor became the
-default:
+default for a few hours (until the shutdown hang above):
 
 - readiness is judged where it can be seen: biped_sim_node counts the readers its own writers
   have matched, and for the topics it subscribes to it waits until each publishing node has
@@ -60,10 +69,10 @@ from rclpy.signals import SignalHandlerOptions
 
 from node_support.parameters import ParameterError
 
-#: environment variable naming the executor: 'events' (default) or 'single'
+#: environment variable naming the executor: 'single' (default) or 'events'
 EXECUTOR_ENV = 'NODE_SUPPORT_EXECUTOR'
 EXECUTORS = ('events', 'single')
-DEFAULT_EXECUTOR = 'events'
+DEFAULT_EXECUTOR = 'single'
 EXIT_OK = 0
 EXIT_BAD_PARAMETER = 2
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -92,7 +101,7 @@ def install_stop_handlers() -> StopRequest:
 
 
 def make_executor(context, kind: str | None = None):
-    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'events')."""
+    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'single')."""
     if kind is None:
         kind = os.environ.get(EXECUTOR_ENV, '') or DEFAULT_EXECUTOR
     if kind == 'single':
