@@ -129,7 +129,8 @@ def test_non_finite_gyro_raises():
 
 
 def test_yaw_of_combined_yaw_pitch_roll_and_its_sign():
-    for yaw, pitch, roll in [(0.8, 0.3, -0.2), (-2.5, -0.6, 0.4), (3.0, 1.1, 0.5), (0.0, 0.2, 0.1)]:
+    for yaw, pitch, roll in [(0.8, 0.3, -0.2), (-2.5, -0.6, 0.4), (3.0, 1.1, 0.5),
+                             (0.0, 0.2, 0.1)]:
         q = from_yaw_pitch_roll(yaw, pitch, roll)
         assert trunk_yaw_from_quaternion(*q) == pytest.approx(yaw)
     # turned left (about +z): the front (x axis) points to +y
