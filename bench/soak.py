@@ -290,8 +290,8 @@ def main(argv=None) -> int:
     out = base / 'run' if temporary else args.out
     command = [str(ROOT / 'scripts' / 'walk'), '--duration', f'{args.sim_seconds:g}',
                '--preset', preset, '--no-report', '--out', str(out)]
-    log(f"ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; "
-        f"{' '.join(command)}")
+    domain = env.get('ROS_DOMAIN_ID', '(claimed by scripts/walk)')
+    log(f"ROS_DOMAIN_ID={domain} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; {' '.join(command)}")
     started = time.monotonic()
     # walk's progress goes to a file (a pipe left unread would fill and block it); its own
     # session keeps signals meant for this script's process group away from the run
@@ -345,7 +345,8 @@ def report(args, preset, command, env, returncode, walk_err, wall_s, samples, ti
     sim_done = sim_time(out / 'logs' / 'biped_sim_node.log')
     completed = returncode == 0 and 'duration reached' in (
         out / 'logs' / 'biped_sim_node.log').read_text(errors='replace')
-    print(f'command: ROS_DOMAIN_ID={env["ROS_DOMAIN_ID"]} '
+    domain = env.get('ROS_DOMAIN_ID', '(claimed by scripts/walk)')
+    print(f'command: ROS_DOMAIN_ID={domain} '
           f'ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST {" ".join(command)}')
     print(f'preset: {preset}; walk exit status {returncode}; sim time {sim_done:.1f} s of '
           f'{args.sim_seconds:g} s in {wall_s:.0f} s wall (real-time factor '
