@@ -8,14 +8,6 @@ from node_support.executor import EXECUTOR_ENV, make_executor, spin
 from node_support.parameters import ParameterError
 
 
-@pytest.fixture
-def context():
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
-
-
 @pytest.mark.parametrize('value', [None, ''])
 def test_default_is_the_single_threaded_executor(context, monkeypatch, value):
     if value is None:

@@ -33,14 +33,6 @@ def validate(name, value):
     return value
 
 
-@pytest.fixture
-def context():
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    rclpy.try_shutdown(context=ctx)
-
-
 def make_node(context, overrides=()):
     return rclpy.create_node('spec_test', context=context,
                              parameter_overrides=[Parameter(n, value=v) for n, v in overrides])
