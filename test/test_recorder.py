@@ -16,6 +16,7 @@ PUBLISHER = textwrap.dedent("""
     from rclpy.qos import QoSProfile
     n = int(sys.argv[1])
     min_subscribers = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+    linger = float(sys.argv[3]) if len(sys.argv) > 3 else 0.0   # say 'published' at once
     rclpy.init()
     node = rclpy.create_node('bag_test_publisher')
     # as deep as the burst (the nodes' publishers keep 1000): a reliable writer drops what
@@ -34,8 +35,12 @@ PUBLISHER = textwrap.dedent("""
         j = JointState(); j.name = ['l_knee']; j.position = [0.001 * i]
         j.header.stamp.nanosec = i * 1000000
         joints.publish(j)
-    time.sleep(1.0)
-    print('published', n, flush=True)
+    if linger:
+        print('published', n, flush=True)
+        time.sleep(linger)
+    else:
+        time.sleep(1.0)
+        print('published', n, flush=True)
 """)
 
 
@@ -62,6 +67,24 @@ def test_recorder_keeps_every_message_and_finalises_on_sigint(spawn, tmp_path):
     assert tonic == [float(i) for i in range(500)]
     assert (bag / 'metadata.yaml').is_file()
     assert list(bag.glob('*.mcap'))
+
+
+def test_a_recorder_stopped_while_behind_writes_what_had_reached_it(spawn, tmp_path):
+    # A burst the recorder cannot keep up with, SIGINT the moment it has been sent: the
+    # messages queued in the recorder's subscriptions are written before the bag is closed
+    # (a walk stops the recorder right after the simulator's last tick).
+    bag = tmp_path / 'bag'
+    recorder = start_recorder(spawn, bag)
+    n = 5000
+    publisher = spawn([sys.executable, '-c', PUBLISHER, str(n), '1', '20'])
+    assert publisher.stdout.readline().split() == ['published', str(n)]
+    recorder.send_signal(signal.SIGINT)
+    recorder.wait(timeout=60)
+    assert recorder.returncode == 0, recorder.stderr.read()
+    publisher.kill()
+    summary = bag_summary(bag)
+    assert summary['topics']['/cpg/state']['count'] == n
+    assert summary['topics']['/joint_states']['count'] == n
 
 
 def test_recorder_finalises_on_sigterm(spawn, tmp_path):

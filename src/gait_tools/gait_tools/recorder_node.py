@@ -3,7 +3,9 @@
 For machines without `ros2 bag record` (the PyPI wheels have no rosbag2). Subscriptions
 take the serialized bytes (`raw=True`), so each message is written as it was published,
 without a deserialize/serialize round trip. The bag is finalised (metadata.yaml written)
-at shutdown, on Ctrl-C (SIGINT) and on SIGTERM.
+at shutdown, on Ctrl-C (SIGINT) and on SIGTERM, after the messages already queued in the
+subscriptions have been written (a recorder that has fallen behind loses nothing that reached
+it; it stops taking once nothing new has come for 0.25 s, at most 20 s after the signal).
 
 Parameters:
   output (string, required): the bag folder to create; it must not exist.
@@ -104,6 +106,12 @@ class RecorderNode(Node):
         def on_message(data: bytes) -> None:
             write(topic, clock.now().nanoseconds, data)
         return on_message
+
+    def drain_progress(self) -> int:
+        """Messages written so far: on SIGINT/SIGTERM the node goes on taking what its
+        subscriptions hold until this stands still (node_support.executor.spin), so a recorder
+        that has fallen behind still writes everything that reached it."""
+        return sum(self.writer.counts.values())
 
     def destroy_node(self) -> None:
         """Finalise the bag, then destroy the node."""

@@ -61,6 +61,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import time
 from collections.abc import Callable
 
 import rclpy
@@ -112,18 +113,42 @@ def make_executor(context, kind: str | None = None):
     raise ParameterError(f'{EXECUTOR_ENV}={kind!r}: expected one of {list(EXECUTORS)}')
 
 
-def spin(node, until: Callable[[], bool] | None = None, stop: StopRequest | None = None
-         ) -> None:
-    """Process `node`'s callbacks until rclpy shuts down, `stop` is set or `until()` is true."""
+#: draining after a stop: done once `progress()` has not changed for DRAIN_QUIET_S, or after
+#: DRAIN_LIMIT_S in all
+DRAIN_QUIET_S = 0.25
+DRAIN_LIMIT_S = 20.0
+
+
+def spin(node, until: Callable[[], bool] | None = None, stop: StopRequest | None = None,
+         drain: Callable[[], int] | None = None) -> None:
+    """Process `node`'s callbacks until rclpy shuts down, `stop` is set or `until()` is true.
+
+    With `drain` (a count of work done, e.g. messages written), callbacks go on being processed
+    after that until the count has stood still for DRAIN_QUIET_S (at most DRAIN_LIMIT_S): what
+    was already queued for the node when it was told to stop is not lost."""
     executor = make_executor(node.context)
     executor.add_node(node)
     try:
         while rclpy.ok(context=node.context) and not stop \
                 and not (until is not None and until()):
             executor.spin_once(timeout_sec=0.1)
+        if drain is not None:
+            _drain(executor, node, drain)
     finally:
         executor.remove_node(node)
         executor.shutdown()
+
+
+def _drain(executor, node, progress: Callable[[], int]) -> None:
+    now = time.monotonic()
+    deadline, quiet_since, last = now + DRAIN_LIMIT_S, now, progress()
+    while rclpy.ok(context=node.context) and now < deadline \
+            and now - quiet_since < DRAIN_QUIET_S:
+        executor.spin_once(timeout_sec=0.02)
+        now = time.monotonic()
+        count = progress()
+        if count != last:
+            last, quiet_since = count, now
 
 
 def run_node(make_node: Callable[[], object], name: str, args=None,
@@ -131,14 +156,17 @@ def run_node(make_node: Callable[[], object], name: str, args=None,
     """The `main()` of a node: init, build, spin, clean shutdown; returns the exit code.
 
     EXIT_OK after SIGINT, SIGTERM or `done(node)`; EXIT_BAD_PARAMETER (after printing the
-    reason in one line) when the node rejects a start-up parameter or its files.
+    reason in one line) when the node rejects a start-up parameter or its files. A node with a
+    `drain_progress()` method (the recorder: messages written) is drained before it is
+    destroyed (see :func:`spin`).
     """
     stop = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         node = make_node()
-        spin(node, until=None if done is None else (lambda: done(node)), stop=stop)
+        spin(node, until=None if done is None else (lambda: done(node)), stop=stop,
+             drain=getattr(node, 'drain_progress', None))
         if stop:
             node.get_logger().info(
                 f'{signal.Signals(stop.signal).name} received: shutting down')
