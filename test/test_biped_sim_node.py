@@ -1,5 +1,7 @@
 """biped_sim_node as a process: sync mode answers each command with one state per topic,
 stamps advance by control_period, bad commands are rejected and the node stays up."""
+import re
+
 from geometry_msgs.msg import WrenchStamped
 from rclpy.qos import QoSProfile
 from ros_helpers import spin_until, wait_for_subscribers
@@ -140,3 +142,21 @@ def test_realtime_mode_applies_zero_torque_after_the_command_timeout(spawn, ros_
     # no further command: within a few wall seconds (a loaded machine) the torque drops to 0
     assert spin_until(ros_node, lambda: list(rec.received['joints'][-1].effort) == [0.0] * 10,
                       timeout=10.0)
+
+
+def test_realtime_mode_counts_the_periods_stepped_without_a_fresh_command(spawn, ros_node):
+    # One command, then none: every control period after it steps on a stale command, and
+    # the last line says so (the figure bench/perf.py reports for realtime mode).
+    sim = spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
+                 'mode:=realtime', '-p', 'duration:=1.0', '-p', 'command_timeout:=5.0'])
+    rec = Recorder(ros_node)
+    rec.commands.publish(Float64MultiArray(data=[0.0] * 10))
+    assert spin_until(ros_node, lambda: sim.poll() is not None, timeout=60.0), 'still running'
+    _, err = sim.communicate(timeout=10)
+    assert sim.returncode == 0, err[-2000:]
+    match = re.search(r'(\d+) of (\d+) control periods \(([0-9.]+) %\) stepped without a fresh '
+                      r'command \((\d+) stepped late', err)
+    assert match, err[-2000:]
+    stale, periods = int(match.group(1)), int(match.group(2))
+    assert periods == 1000
+    assert stale >= periods - 1, (stale, periods)

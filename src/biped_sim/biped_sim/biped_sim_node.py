@@ -1,8 +1,9 @@
 """biped_sim_node: the MuJoCo biped of thesis Table 5.1 as a ROS 2 simulator node.
 
 A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
-of tick t, all stamped t (sim time), in this order: /clock, /imu, /left_foot/wrench,
-/right_foot/wrench, /ground_truth/odom, /gait/status and, last, /joint_states. It applies
+of tick t, all stamped t (sim time), in this order: /left_foot/wrench, /right_foot/wrench,
+/imu, /joint_states (the loop's inputs, the joint state last of them), then /clock,
+/ground_truth/odom and /gait/status (nothing in the loop waits for those). It applies
 the torques of /effort_controller/commands (Float64MultiArray in the order of the `joints`
 parameter).
 
@@ -175,9 +176,10 @@ class BipedSimNode(Node):
         self._log = ThrottledLog(self.get_logger())
         self.done = False
 
-        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
-        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
-        # some 6 % of a 10 s walk here). Subscriptions keep 100.
+        # Publishers keep 10000 messages: a reliable reader (the recorder) that falls up to
+        # 10 s of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
+        # some 6 % of a 10 s walk here, with 1000 a fresh-clone CI walk lost 741 CPG targets).
+        # Subscriptions keep 100.
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_joints = self.create_publisher(JointState, '/joint_states', pub_qos)
@@ -207,6 +209,12 @@ class BipedSimNode(Node):
         self.create_timer(0.02, self._watchdog)
         if self.mode == 'realtime':
             self._steps_done = 0
+            # control periods (steps) so far, and those whose command was not fresh: no
+            # command arrived between the previous state's publication and the step (a real
+            # robot would act on a stale command), or the step itself ran behind the wall
+            # clock (the timer fired late and caught up); per 5 s report and for the run
+            self._periods = self._stale = self._behind = 0
+            self._periods_total = self._stale_total = self._behind_total = 0
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
             f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
@@ -237,10 +245,19 @@ class BipedSimNode(Node):
         return self._time_offset_ns + self.sim.time_ns
 
     def _publish_state(self) -> None:
+        # The loop's inputs first, so cpg_node (and in sync mode the whole chain) starts on
+        # tick t while the metrics-only topics are still being sent: the wrenches and /imu,
+        # then /joint_states, last of the loop's inputs (in realtime mode the controller and
+        # cpg_node answer a joint state with the newest of the others: those of tick t),
+        # then /clock, /ground_truth/odom and /gait/status.
         sim, t = self.sim, self.now_ns
         self._last_publish_wall = time.monotonic()
-        _stamp(self.msg_clock.clock, t)
-        self.pub_clock.publish(self.msg_clock)
+        for msg, pub, wrench in ((self.msg_left, self.pub_left, sim.left_foot_wrench),
+                                 (self.msg_right, self.pub_right, sim.right_foot_wrench)):
+            _stamp(msg.header.stamp, t)
+            f, m = msg.wrench.force, msg.wrench.torque
+            f.x, f.y, f.z, m.x, m.y, m.z = wrench.tolist()
+            pub.publish(msg)
 
         imu = self.msg_imu
         _stamp(imu.header.stamp, t)
@@ -251,12 +268,15 @@ class BipedSimNode(Node):
          imu.linear_acceleration.z) = a.tolist()
         self.pub_imu.publish(imu)
 
-        for msg, pub, wrench in ((self.msg_left, self.pub_left, sim.left_foot_wrench),
-                                 (self.msg_right, self.pub_right, sim.right_foot_wrench)):
-            _stamp(msg.header.stamp, t)
-            f, m = msg.wrench.force, msg.wrench.torque
-            f.x, f.y, f.z, m.x, m.y, m.z = wrench.tolist()
-            pub.publish(msg)
+        js = self.msg_joints
+        _stamp(js.header.stamp, t)
+        js.position = sim.joint_positions.tolist()
+        js.velocity = sim.joint_velocities.tolist()
+        js.effort = sim.joint_efforts.tolist()
+        self.pub_joints.publish(js)
+
+        _stamp(self.msg_clock.clock, t)
+        self.pub_clock.publish(self.msg_clock)
 
         odom = self.msg_odom
         _stamp(odom.header.stamp, t)
@@ -284,13 +304,6 @@ class BipedSimNode(Node):
         status.fallen = monitor.fallen
         status.fall_reason = monitor.fall_reason
         self.pub_status.publish(status)
-
-        js = self.msg_joints
-        _stamp(js.header.stamp, t)
-        js.position = sim.joint_positions.tolist()
-        js.velocity = sim.joint_velocities.tolist()
-        js.effort = sim.joint_efforts.tolist()
-        self.pub_joints.publish(js)
 
     # ------------------------------------------------------------------ stepping
     def _update_monitor(self) -> None:
@@ -324,10 +337,14 @@ class BipedSimNode(Node):
         self._update_monitor()
         if self.duration_ns and self.now_ns >= self.duration_ns:
             self._publish_state()
+            wall = time.monotonic() - self._began_wall
+            sim_s = (self.now_ns - self._began_ns) * 1e-9
             self.get_logger().info(
                 f'duration reached: t = {self.now_ns * 1e-9:.3f} s, distance '
                 f'{self.monitor.distance:.3f} m, {len(self.monitor.touchdowns)} touchdowns, '
-                f'fallen={self.monitor.fallen}')
+                f'fallen={self.monitor.fallen}; {sim_s:.3f} s of sim time in {wall:.3f} s of '
+                f'wall time since stepping began (real-time factor {sim_s / wall:.3f})'
+                + (f'; {self._missed_text(total=True)}' if self.mode == 'realtime' else ''))
             self.done = True
             return
         self._publish_state()
@@ -361,6 +378,7 @@ class BipedSimNode(Node):
                 self._handshake.close()
                 self._wall_start = time.monotonic()
                 self._rtf_wall, self._rtf_sim = self._wall_start, self.now_ns
+                self._began_wall, self._began_ns = self._wall_start, self.now_ns
                 self._last_command_wall = self._wall_start  # the timeout counts from here
                 self.get_logger().info(f'graph ready; stepping ({self.mode} mode)')
                 self._publish_state()
@@ -389,12 +407,15 @@ class BipedSimNode(Node):
         if behind > 100:  # far behind (e.g. after a pause): do not try to catch up
             self._steps_done = due - 1
             behind = 1
-        for _ in range(max(0, behind)):
+        for k in range(max(0, behind)):
             if time.monotonic() - self._last_command_wall > self.command_timeout:
                 if self._have_command:
                     self._log.warning('timeout', f'no command for more than '
                                       f'{self.command_timeout} s; applying zero torque')
                 self._torques[:] = 0.0
+            self._periods += 1
+            self._stale += self._last_command_wall < self._last_publish_wall
+            self._behind += k > 0
             self._step()
             self._steps_done += 1
             if self.done:
@@ -403,8 +424,23 @@ class BipedSimNode(Node):
         if now - self._rtf_wall >= 5.0:
             rtf = (self.now_ns - self._rtf_sim) * 1e-9 / (now - self._rtf_wall)
             self.get_logger().info(f'real-time factor {rtf:.3f} over the last '
-                                   f'{now - self._rtf_wall:.1f} s')
+                                   f'{now - self._rtf_wall:.1f} s; {self._missed_text()}')
             self._rtf_wall, self._rtf_sim = now, self.now_ns
+            self._periods_total += self._periods
+            self._stale_total += self._stale
+            self._behind_total += self._behind
+            self._periods = self._stale = self._behind = 0
+
+    def _missed_text(self, total: bool = False) -> str:
+        """Realtime mode: how many control periods went without a fresh command."""
+        periods, stale, behind = self._periods, self._stale, self._behind
+        if total:
+            periods += self._periods_total
+            stale += self._stale_total
+            behind += self._behind_total
+        share = 100.0 * stale / max(1, periods)
+        return (f'{stale} of {periods} control periods ({share:.2f} %) stepped without a fresh '
+                f'command ({behind} stepped late, catching up)')
 
     # ------------------------------------------------------------------ services
     def _reset_robot(self) -> None:
