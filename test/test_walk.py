@@ -8,6 +8,7 @@
 - each node starts alone through scripts/run and appears on the graph.
 """
 import json
+import re
 import signal
 import subprocess
 import time
@@ -129,3 +130,16 @@ def test_each_node_starts_alone_and_appears_on_the_graph(spawn, ros_node, packag
     assert spin_until(ros_node, lambda: node_name in ros_node.get_node_names(), 30), \
         f'{node_name} not on the graph'
     assert proc.poll() is None
+
+
+def test_no_bag_runs_the_three_nodes_alone_and_reports_the_real_time_factor(tmp_path,
+                                                                            ros_env):
+    out = tmp_path / 'graph_only'
+    result = walk(ros_env, out, '--duration', '1', '--no-bag')
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert not (out / 'bag').exists() and not (out / 'report').exists()
+    assert sorted(p.name for p in (out / 'logs').iterdir()) == [
+        'biped_sim_node.log', 'cpg_node.log', 'posture_controller_node.log']
+    assert re.search(r'1\.000 s of sim time in [0-9.]+ s of wall time since stepping began '
+                     r'\(real-time factor [0-9.]+\)', result.stderr), result.stderr[-3000:]
+    assert node_processes(str(out)) == []
