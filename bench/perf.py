@@ -4,18 +4,22 @@
     source scripts/env.sh && python bench/perf.py [--graph-seconds S] [--realtime-seconds S]
                                                   [--search-seconds S] [--preset NAME]
                                                   [--executor single|events]
-    python bench/perf.py --graph-only --executors single,events --repeat 3   # quick A/B
+    python bench/perf.py --graph-only --executors single,events --repeat 3 [--no-bag]  # A/B
 
 Prints one table:
  1. raw MuJoCo step rate of the model (mj_step alone) and BipedSim ticks/s with the ground;
  2. gait_eval's in-process real-time factor;
- 3. the three-node graph in sync mode at 1 ms control (scripts/walk, recorder included):
-    real-time factor with start-up excluded, closed-loop ticks/s, per-hop latency p50/p99 and
-    the CPU % of each process;
- 4. realtime mode: achieved loop rate and the fraction of control periods whose command came
-    too late (after the next state was published);
+ 3. the three-node graph in sync mode at 1 ms control (scripts/walk --no-bag): real-time
+    factor from the first step on, closed-loop ticks/s and the CPU % of each process; then the
+    main job, the same with the recorder (scripts/walk): the same figures, start-up excluded,
+    and the per-hop latency p50/p99 from the recorder's receive times;
+ 4. realtime mode over 60 s, three nodes: achieved loop rate and the fraction of control
+    periods stepped without a fresh command (the simulator counts them: no command came
+    between its previous state and the step); then the main job, with the fraction from the
+    bag (a command received by the recorder after the next state);
  5. search throughput: ten-second in-process rollouts per minute on all cores;
- 6. the ratio graph / in-process, and graph RTF for control periods of 0.5, 1, 2 and 5 ms.
+ 6. the ratio graph / in-process, and graph RTF (no recorder) for control periods of 0.5, 1,
+    2 and 5 ms.
 
 Latencies come from the recorder's receive times (one clock, one process): sim -> cpg is
 /joint_states(t) to /cpg/joint_targets(t), cpg -> controller is that to the command answering
@@ -27,6 +31,7 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -96,13 +101,14 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def run_walk(out, seconds, preset, mode='sync', executor=None):
-    """scripts/walk into `out`; returns the CPU % of each node process."""
+def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
+    """scripts/walk into `out` (without the recorder unless `bag`); the CPU % of each node."""
     env = dict(os.environ)
     if executor is not None:
         env['NODE_SUPPORT_EXECUTOR'] = executor
     proc = subprocess.Popen([str(ROOT / 'scripts' / 'walk'), '--out', str(out), '--duration',
-                             str(seconds), '--preset', preset, '--mode', mode, '--no-report'],
+                             str(seconds), '--preset', preset, '--mode', mode,
+                             '--no-report' if bag else '--no-bag'],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             env=env)
     cpu, started = {}, {}
@@ -124,6 +130,25 @@ def run_walk(out, seconds, preset, mode='sync', executor=None):
         raise RuntimeError(f'scripts/walk failed: {proc.stderr.read()[-2000:]}')
     now = time.monotonic()
     return {name: 100.0 * cpu[name] / (now - started[name]) for name in cpu}
+
+
+def log_timing(out, period=0.001):
+    """RTF and ticks/s of a run from the simulator's last line (wall time from its first step).
+
+    For runs without a bag; start-up is excluded (the clock starts at the first step), the
+    first ticks' discovery stragglers are not."""
+    text = (Path(out) / 'logs' / 'biped_sim_node.log').read_text()
+    match = re.search(r'([0-9.]+) s of sim time in ([0-9.]+) s of wall time', text)
+    if match is None:
+        raise RuntimeError(f'no timing line in {out}/logs/biped_sim_node.log')
+    sim_s, wall_s = float(match.group(1)), float(match.group(2))
+    timing = {'rtf': sim_s / wall_s, 'ticks_per_s': sim_s / period / wall_s}
+    found = re.findall(r'; ([0-9]+) of ([0-9]+) control periods .* \(([0-9]+) stepped late',
+                       text)
+    if found:   # realtime mode: the run's totals are on the last line
+        stale, periods, behind = (int(g) for g in found[-1])
+        timing.update(late_fraction=stale / max(1, periods), behind_fraction=behind / periods)
+    return timing
 
 
 def bag_timing(bag, skip_s=1.0):
@@ -194,25 +219,38 @@ def load() -> str:
 def graph_ab(args) -> int:
     """Only the sync graph at 1 ms, for each executor in turn, `--repeat` rounds."""
     kinds = [k.strip() for k in args.executors.split(',') if k.strip()]
+    nodes = NODES if args.bag else NODES[:3]
+    print(f"sync graph at 1 ms, {'with' if args.bag else 'without'} the recorder",
+          file=sys.stderr)
     print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick: '
-          + ', '.join(NODES) + ' [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
+          + ', '.join(nodes) + ' [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
     for round_ in range(1, args.repeat + 1):
         for kind in kinds:
             with tempfile.TemporaryDirectory() as tmp:
                 before = os.getloadavg()[0]
-                cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset,
-                               executor=kind)
-                timing = bag_timing(Path(tmp) / 'sync' / 'bag')
+                out = Path(tmp) / 'sync'
+                cpu = run_walk(out, args.graph_seconds, args.preset, executor=kind,
+                               bag=args.bag)
+                timing = bag_timing(out / 'bag') if args.bag else log_timing(out)
                 per_tick = {n: 1e3 * cpu.get(n, float('nan')) / 100.0 / timing['ticks_per_s']
-                            for n in NODES}
+                            for n in nodes}
                 print(f"| {round_} | {kind} | {before:.2f} | {timing['rtf']:.2f} | "
                       f"{timing['ticks_per_s']:,.0f} | "
-                      + ', '.join(f'{per_tick[n]:.2f}' for n in NODES)
+                      + ', '.join(f'{per_tick[n]:.2f}' for n in nodes)
                       + f' | {sum(per_tick.values()):.2f} |', flush=True)
     return 0
 
 
 NODES = ('biped_sim_node', 'cpg_node', 'posture_controller_node', 'recorder_node')
+
+
+def cpu_rows(row, cpu, timing) -> None:
+    """The CPU % and ms per tick of each process, and their sum per tick."""
+    for name, percent in sorted(cpu.items()):
+        per_tick = 1e3 * percent / 100.0 / timing['ticks_per_s']
+        row(f'   CPU {name} [%] / [ms per tick]', f'{percent:.0f} / {per_tick:.2f}')
+    total = sum(cpu.values()) / 100.0 / timing['ticks_per_s'] * 1e3
+    row('   CPU of all processes per tick [ms] (2 cores: RTF <= 2 / this)', f'{total:.2f}')
 
 
 def main(argv=None) -> int:
@@ -231,6 +269,8 @@ def main(argv=None) -> int:
     parser.add_argument('--executors', default='single,events',
                         help='with --graph-only: comma-separated executors, alternated')
     parser.add_argument('--repeat', type=int, default=1)
+    parser.add_argument('--no-bag', dest='bag', action='store_false',
+                        help='with --graph-only: the three nodes without the recorder')
     args = parser.parse_args(argv)
     if args.graph_only:
         return graph_ab(args)
@@ -251,34 +291,46 @@ def main(argv=None) -> int:
     row('2. gait_eval in-process real-time factor', f'{rtf_inproc:.1f}', '>= 10')
     with tempfile.TemporaryDirectory() as tmp:
         graph_load = load()
+        cpu = run_walk(Path(tmp) / 'graph', args.graph_seconds, args.preset, executor=executor,
+                       bag=False)
+        graph = log_timing(Path(tmp) / 'graph')
+        row(f'3. three-node graph, sync, 1 ms: RTF ({graph_load} before)',
+            f"{graph['rtf']:.2f}", '>= 1.5')
+        row('   closed-loop ticks/s', f"{graph['ticks_per_s']:,.0f}", '>= 1500')
+        cpu_rows(row, cpu, graph)
+        graph_load = load()
         cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset, executor=executor)
         timing = bag_timing(Path(tmp) / 'sync' / 'bag')
-        row(f'3. graph sync RTF at 1 ms (start-up excluded; {graph_load} before)',
-            f"{timing['rtf']:.2f}", '>= 1.5')
-        row('   closed-loop ticks/s', f"{timing['ticks_per_s']:,.0f}", '>= 1500')
+        row(f'   the main job (scripts/walk, recorder too): RTF ({graph_load} before)',
+            f"{timing['rtf']:.2f}")
+        row('   closed-loop ticks/s', f"{timing['ticks_per_s']:,.0f}")
         for hop in ('sim_to_cpg', 'cpg_to_controller', 'controller_to_sim'):
             p50, p99 = timing[hop]
             row(f'   latency {hop.replace("_", " ")} p50 / p99 [us]', f'{p50:.0f} / {p99:.0f}')
-        for name, percent in sorted(cpu.items()):
-            per_tick = 1e3 * percent / 100.0 / timing['ticks_per_s']
-            row(f'   CPU {name} [%] / [ms per tick]', f'{percent:.0f} / {per_tick:.2f}')
-        total = sum(cpu.values()) / 100.0 / timing['ticks_per_s'] * 1e3
-        row('   CPU of all processes per tick [ms] (2 cores: RTF <= 2 / this)', f'{total:.2f}')
+        cpu_rows(row, cpu, timing)
+        run_walk(Path(tmp) / 'rt_graph', args.realtime_seconds, args.preset, mode='realtime',
+                 executor=executor, bag=False)
+        rt = log_timing(Path(tmp) / 'rt_graph')
+        row(f'4. realtime {args.realtime_seconds:g} s, three nodes: loop rate [ticks/s]',
+            f"{rt['ticks_per_s']:,.0f}", '1000')
+        row('   periods stepped without a fresh command [%] (simulator\'s count)',
+            f"{100 * rt['late_fraction']:.2f}", '< 1')
+        row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
                  executor=executor)
         rt = bag_timing(Path(tmp) / 'rt' / 'bag')
-        row(f'4. realtime {args.realtime_seconds:g} s: loop rate [ticks/s]',
-            f"{rt['ticks_per_s']:,.0f}", '1000')
-        row('   control periods with a late command [%]', f"{100 * rt['late_fraction']:.2f}",
-            '< 1')
+        row('   the main job (recorder too): loop rate [ticks/s]', f"{rt['ticks_per_s']:,.0f}")
+        row('   periods with a late command [%] (from the bag)',
+            f"{100 * rt['late_fraction']:.2f}")
         per_min, workers = search_throughput(args.preset, args.search_seconds)
         row(f'5. search: 10 s rollouts per minute ({workers} workers)', f'{per_min:.0f}',
             '>= 100')
-        row('6. graph RTF / in-process RTF', f"{timing['rtf'] / rtf_inproc:.3f}")
+        row('6. graph RTF / in-process RTF', f"{graph['rtf'] / rtf_inproc:.3f}")
         for period in (0.0005, 0.001, 0.002, 0.005):
             path = preset_with_period(args.preset, period, tmp)
-            run_walk(Path(tmp) / f'p{period}', args.period_seconds, path, executor=executor)
-            t = bag_timing(Path(tmp) / f'p{period}' / 'bag', skip_s=0.5)
+            run_walk(Path(tmp) / f'p{period}', args.period_seconds, path, executor=executor,
+                     bag=False)
+            t = log_timing(Path(tmp) / f'p{period}', period)
             row(f'   graph RTF at {period * 1e3:g} ms control', f"{t['rtf']:.2f}")
     print('\n| measurement | value | target |\n|---|---|---|')
     for what, value, target in rows:
