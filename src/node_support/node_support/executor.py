@@ -3,9 +3,9 @@
 rclpy's SingleThreadedExecutor, one instance reused for the whole run, unless the environment
 variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental EventsExecutor (``single``,
 the default, or unset: SingleThreadedExecutor; anything else is refused like a bad start-up
-parameter, exit 2). The EventsExecutor costs much less per message: the sync graph ran at 0.54 x
-real time against 0.27 x, 2.38 ms of CPU per tick in all against 5.83 (an A/B run by run on
-this 2-core machine, see the top-level README, Performance).
+parameter, exit 2). The EventsExecutor costs much less per message: the three-node sync graph
+ran at 0.71 x real time against 0.39 x, 1.84 ms of CPU per tick in all against 4.05
+(`bench/perf.py` on this 2-core machine, 2026-12-13; see the top-level README, Performance).
 
 It is opt-in because of a shutdown hang seen once with it: in a fresh-clone CI run
 (2026-12-13 13:00 UTC, test_every_idle_node_exits_0_on_sigint_and_the_bag_is_finalised) an idle
