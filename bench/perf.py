@@ -102,7 +102,11 @@ def _cpu_seconds(pid):
 
 
 def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
-    """scripts/walk into `out` (without the recorder unless `bag`); the CPU % of each node."""
+    """scripts/walk into `out` (without the recorder unless `bag`); the CPU % of each node.
+
+    CPU % over the stepping only: from the simulator's `graph ready; stepping` line to the last
+    poll (every 0.5 s) at which the simulator was still running, so start-up and shutdown are
+    left out, like the real-time factor."""
     env = dict(os.environ)
     if executor is not None:
         env['NODE_SUPPORT_EXECUTOR'] = executor
@@ -111,10 +115,12 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
                              '--no-report' if bag else '--no-bag'],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             env=env)
-    cpu, started = {}, {}
+    sim_log = Path(out) / 'logs' / 'biped_sim_node.log'
+    first = last = None   # (time, {node: cpu seconds}) at the start of stepping and lately
     while proc.poll() is None:
         # the nodes are the walk script's children (scripts/run execs the node itself)
         found = subprocess.run(['pgrep', '-P', str(proc.pid)], capture_output=True, text=True)
+        now, cpu = time.monotonic(), {}
         for pid in found.stdout.split():
             try:
                 cmd = Path(f'/proc/{pid}/cmdline').read_bytes().split(b'\0')
@@ -122,14 +128,21 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
                              if c.decode().endswith('_node')), None)
                 if name is not None:
                     cpu[name] = _cpu_seconds(pid)
-                    started.setdefault(name, time.monotonic())
             except OSError:
                 pass
+        if 'biped_sim_node' in cpu:
+            if first is None and sim_log.exists() and 'stepping' in sim_log.read_text():
+                first = (now, cpu)
+            elif first is not None:
+                last = (now, cpu)
         time.sleep(0.5)
     if proc.returncode != 0:
         raise RuntimeError(f'scripts/walk failed: {proc.stderr.read()[-2000:]}')
-    now = time.monotonic()
-    return {name: 100.0 * cpu[name] / (now - started[name]) for name in cpu}
+    if first is None or last is None:
+        raise RuntimeError(f'{out}: the run was too short to measure the CPU while stepping')
+    wall = last[0] - first[0]
+    return {name: 100.0 * (last[1][name] - first[1][name]) / wall
+            for name in last[1] if name in first[1]}
 
 
 def log_timing(out, period=0.001):
