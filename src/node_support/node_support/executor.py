@@ -11,10 +11,14 @@ It is opt-in because of a shutdown hang seen once with it: in a fresh-clone CI r
 (2026-12-13 13:00 UTC, test_every_idle_node_exits_0_on_sigint_and_the_bag_is_finalised) an idle
 cpg_node logged "SIGINT received: shutting down", i.e. its spin loop and the executor's
 shutdown had returned, and was still running 30 s later, in destroy_node or rclpy's shutdown.
-Not reproduced since (the same test 36 times, 120 standalone start-SIGINT cycles of the four
-nodes, with and without two CPU burners), so its cause is not known; no such hang has been
-seen with the SingleThreadedExecutor. A node that does not stop on Ctrl-C is a safety defect,
-so the default is the executor without it until the hang is understood.
+Seen once more in 140 standalone start-SIGINT cycles of the four idle nodes (biped_sim_node
+that time; a py-spy dump: the main thread holds the GIL and spins in Node.destroy_node, in
+`destroy_when_not_in_use()`, i.e. in rcl/rmw/Fast DDS tearing the node down, after every
+publisher, subscription and timer had been destroyed), and not in 880 other cycles (120 on
+2026-12-13 morning, 540 idle and 200 with two CPU burners that afternoon) nor in 36 runs of
+that test. Its cause is not known; no such hang has been seen with the SingleThreadedExecutor.
+A node that does not stop on Ctrl-C is a safety defect, so the default is the executor without
+it until the hang is understood.
 
 Until 2026-12-13 graph tests also failed now and then with it at start-up. The cause was
 DDS discovery at start-up, which both executors share, not the executor: a participant running
