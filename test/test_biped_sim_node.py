@@ -160,3 +160,24 @@ def test_realtime_mode_counts_the_periods_stepped_without_a_fresh_command(spawn,
     stale, periods = int(match.group(1)), int(match.group(2))
     assert periods == 1000
     assert stale >= periods - 1, (stale, periods)
+
+
+def test_realtime_mode_counts_commands_that_answer_the_state_as_fresh(spawn, ros_node):
+    # A listener that answers every state at once: some periods at least get a fresh command
+    # (the count is not simply every period).
+    sim = spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
+                 'mode:=realtime', '-p', 'duration:=1.0', '-p', 'command_timeout:=5.0'])
+    qos = QoSProfile(depth=100)
+    commands = ros_node.create_publisher(Float64MultiArray, '/effort_controller/commands', qos)
+    zero = Float64MultiArray(data=[0.0] * 10)
+    ros_node.create_subscription(JointState, '/joint_states',
+                                 lambda msg: commands.publish(zero), qos)
+    assert spin_until(ros_node, lambda: sim.poll() is not None, timeout=60.0), 'still running'
+    _, err = sim.communicate(timeout=10)
+    assert sim.returncode == 0, err[-2000:]
+    match = re.search(r'(\d+) of (\d+) control periods \([0-9.]+ %\) stepped without a fresh '
+                      r'command', err)
+    assert match, err[-2000:]
+    stale, periods = int(match.group(1)), int(match.group(2))
+    assert periods == 1000
+    assert stale < periods, (stale, periods)
