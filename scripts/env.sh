@@ -8,7 +8,9 @@
 #
 # Fast DDS profile: FASTRTPS_DEFAULT_PROFILES_FILE (the variable Fast DDS 2.14, Jazzy's, reads)
 # points at scripts/fastdds_profile.xml unless you set your own: participants re-announce
-# themselves every 0.25 s instead of 3 s, so one started before the others meets them sooner.
+# themselves every 0.25 s instead of 3 s, so one started before the others meets them sooner,
+# and reliable writers send heartbeats every 0.1 s instead of 3 s, so missed samples are
+# repaired sooner.
 # It sets no address or transport; the discovery range above still decides where DDS talks.
 
 _cpg_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -5,7 +5,7 @@ take the serialized bytes (`raw=True`), so each message is written as it was pub
 without a deserialize/serialize round trip. The bag is finalised (metadata.yaml written)
 at shutdown, on Ctrl-C (SIGINT) and on SIGTERM, after the messages already queued in the
 subscriptions have been written (a recorder that has fallen behind loses nothing that reached
-it; it stops taking once nothing new has come for 0.25 s, at most 20 s after the signal).
+it; it stops taking once nothing new has come for 0.5 s, at most 20 s after the signal).
 
 Parameters:
   output (string, required): the bag folder to create; it must not exist.

@@ -119,7 +119,7 @@ def make_executor(context, kind: str | None = None):
 
 #: draining after a stop: done once `progress()` has not changed for DRAIN_QUIET_S, or after
 #: DRAIN_LIMIT_S in all
-DRAIN_QUIET_S = 0.25
+DRAIN_QUIET_S = 0.5
 DRAIN_LIMIT_S = 20.0
 
 
