@@ -144,20 +144,28 @@ def test_realtime_mode_applies_zero_torque_after_the_command_timeout(spawn, ros_
                       timeout=10.0)
 
 
-def test_realtime_mode_counts_the_periods_stepped_without_a_fresh_command(spawn, ros_node):
-    # One command, then none: every control period after it steps on a stale command, and
-    # the last line says so (the figure bench/perf.py reports for realtime mode).
-    sim = spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
-                 'mode:=realtime', '-p', 'duration:=1.0', '-p', 'command_timeout:=5.0'])
-    rec = Recorder(ros_node)
-    rec.commands.publish(Float64MultiArray(data=[0.0] * 10))
+REALTIME_ONE_SECOND = ['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
+                       'mode:=realtime', '-p', 'duration:=1.0', '-p', 'command_timeout:=5.0']
+
+
+def stale_periods(sim, ros_node):
+    """(stale, periods) from the last line of a realtime run, once it has exited 0."""
     assert spin_until(ros_node, lambda: sim.poll() is not None, timeout=60.0), 'still running'
     _, err = sim.communicate(timeout=10)
     assert sim.returncode == 0, err[-2000:]
-    match = re.search(r'(\d+) of (\d+) control periods \(([0-9.]+) %\) stepped without a fresh '
-                      r'command \((\d+) stepped late', err)
+    match = re.search(r'(\d+) of (\d+) control periods \([0-9.]+ %\) stepped without a fresh '
+                      r'command \(\d+ stepped late', err)
     assert match, err[-2000:]
-    stale, periods = int(match.group(1)), int(match.group(2))
+    return int(match.group(1)), int(match.group(2))
+
+
+def test_realtime_mode_counts_the_periods_stepped_without_a_fresh_command(spawn, ros_node):
+    # One command, then none: every control period after it steps on a stale command, and
+    # the last line says so (the figure bench/perf.py reports for realtime mode).
+    sim = spawn(REALTIME_ONE_SECOND)
+    rec = Recorder(ros_node)
+    rec.commands.publish(Float64MultiArray(data=[0.0] * 10))
+    stale, periods = stale_periods(sim, ros_node)
     assert periods == 1000
     assert stale >= periods - 1, (stale, periods)
 
@@ -165,19 +173,12 @@ def test_realtime_mode_counts_the_periods_stepped_without_a_fresh_command(spawn,
 def test_realtime_mode_counts_commands_that_answer_the_state_as_fresh(spawn, ros_node):
     # A listener that answers every state at once: some periods at least get a fresh command
     # (the count is not simply every period).
-    sim = spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
-                 'mode:=realtime', '-p', 'duration:=1.0', '-p', 'command_timeout:=5.0'])
+    sim = spawn(REALTIME_ONE_SECOND)
     qos = QoSProfile(depth=100)
     commands = ros_node.create_publisher(Float64MultiArray, '/effort_controller/commands', qos)
     zero = Float64MultiArray(data=[0.0] * 10)
     ros_node.create_subscription(JointState, '/joint_states',
                                  lambda msg: commands.publish(zero), qos)
-    assert spin_until(ros_node, lambda: sim.poll() is not None, timeout=60.0), 'still running'
-    _, err = sim.communicate(timeout=10)
-    assert sim.returncode == 0, err[-2000:]
-    match = re.search(r'(\d+) of (\d+) control periods \([0-9.]+ %\) stepped without a fresh '
-                      r'command', err)
-    assert match, err[-2000:]
-    stale, periods = int(match.group(1)), int(match.group(2))
+    stale, periods = stale_periods(sim, ros_node)
     assert periods == 1000
     assert stale < periods, (stale, periods)

@@ -212,9 +212,10 @@ class BipedSimNode(Node):
             # control periods (steps) so far, and those whose command was not fresh: no
             # command arrived between the previous state's publication and the step (a real
             # robot would act on a stale command), or the step itself ran behind the wall
-            # clock (the timer fired late and caught up); per 5 s report and for the run
-            self._periods = self._stale = self._behind = 0
-            self._periods_total = self._stale_total = self._behind_total = 0
+            # clock (the timer fired late and caught up): totals for the run, and the totals
+            # at the last 5 s report
+            self._missed = [0, 0, 0]            # periods, stale, behind
+            self._missed_at_report = [0, 0, 0]
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
             f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
@@ -413,9 +414,10 @@ class BipedSimNode(Node):
                     self._log.warning('timeout', f'no command for more than '
                                       f'{self.command_timeout} s; applying zero torque')
                 self._torques[:] = 0.0
-            self._periods += 1
-            self._stale += self._last_command_wall < self._last_publish_wall
-            self._behind += k > 0
+            missed = self._missed
+            missed[0] += 1
+            missed[1] += self._last_command_wall < self._last_publish_wall
+            missed[2] += k > 0
             self._step()
             self._steps_done += 1
             if self.done:
@@ -426,18 +428,13 @@ class BipedSimNode(Node):
             self.get_logger().info(f'real-time factor {rtf:.3f} over the last '
                                    f'{now - self._rtf_wall:.1f} s; {self._missed_text()}')
             self._rtf_wall, self._rtf_sim = now, self.now_ns
-            self._periods_total += self._periods
-            self._stale_total += self._stale
-            self._behind_total += self._behind
-            self._periods = self._stale = self._behind = 0
+            self._missed_at_report = list(self._missed)
 
     def _missed_text(self, total: bool = False) -> str:
-        """Realtime mode: how many control periods went without a fresh command."""
-        periods, stale, behind = self._periods, self._stale, self._behind
-        if total:
-            periods += self._periods_total
-            stale += self._stale_total
-            behind += self._behind_total
+        """Realtime mode: how many control periods went without a fresh command (since the
+        last 5 s report, or in the whole run)."""
+        periods, stale, behind = (self._missed if total else
+                                  (a - b for a, b in zip(self._missed, self._missed_at_report)))
         share = 100.0 * stale / max(1, periods)
         return (f'{stale} of {periods} control periods ({share:.2f} %) stepped without a fresh '
                 f'command ({behind} stepped late, catching up)')

@@ -4,7 +4,7 @@ rclpy's SingleThreadedExecutor, one instance reused for the whole run, unless th
 variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental EventsExecutor (``single``,
 the default, or unset: SingleThreadedExecutor; anything else is refused like a bad start-up
 parameter, exit 2). The EventsExecutor costs much less per message: the three-node sync graph
-ran at 0.71 x real time against 0.39 x, 1.84 ms of CPU per tick in all against 4.05
+ran at 0.84 x real time against 0.45 x, 1.59 ms of CPU per tick in all against 3.65
 (`bench/perf.py` on this 2-core machine, 2026-12-13; see the top-level README, Performance).
 
 It is opt-in because of a shutdown hang seen once with it: in a fresh-clone CI run
