@@ -60,7 +60,8 @@ from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
 from node_support.executor import run_node
-from node_support.readiness import PublisherHandshake
+from node_support.readiness import (PublisherHandshake, parse_topic_counts,
+                                    writers_matched)
 from node_support.throttle import ThrottledLog
 
 
@@ -156,13 +157,10 @@ class BipedSimNode(Node):
         self.progress_ns = int(round(p['progress_period'] * 1e9))
         self._next_progress_ns = self.progress_ns
 
-        self._wait_for = []
-        for entry in p['wait_for_topics']:
-            topic, _, count = str(entry).partition(':')
-            if not topic.startswith('/') or (count and not count.isdigit()):
-                raise spec_params.ParameterError(
-                    f'wait_for_topics entry {entry!r}: expected /topic or /topic:N')
-            self._wait_for.append((topic, int(count or 1)))
+        try:
+            self._wait_for = parse_topic_counts(p['wait_for_topics'], 'wait_for_topics')
+        except ValueError as exc:
+            raise spec_params.ParameterError(str(exc)) from exc
         self.monitor = GaitMonitor()
         self._time_offset_ns = 0   # sim time keeps counting up across resets
         self._torques = np.zeros(len(JOINT_NAMES))
@@ -394,7 +392,7 @@ class BipedSimNode(Node):
 
     def _connected(self) -> bool:
         """Whether every topic of `wait_for_topics` is connected (see the module docstring)."""
-        return (all(pub.get_subscription_count() >= count for pub, count in self._wait_own)
+        return (writers_matched(self._wait_own)
                 and all(self.count_publishers(topic) > 0
                         and self.count_subscribers(topic) >= count
                         for topic, count in self._wait_graph)
