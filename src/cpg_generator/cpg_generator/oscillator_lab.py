@@ -41,6 +41,13 @@ OscillationConditionWarning text) go to stderr.
 
 ``--plot OUT.png`` draws the chapter 4 figures: step responses (Fig. 4.1/4.2), neuron outputs
 (Fig. 4.4/4.5), Van der Pol outputs and limit cycles (Fig. 4.7/4.8/4.9), and the CPG traces.
+
+A run keeps every sample: --duration / --dt may be at most MAX_SAMPLES (1e6: about 0.1 GB and
+half a minute here), checked before anything is allocated.
+
+Exit status: 0; 2 for a bad flag, value or combination (one line ``oscillator_lab: error:
+...`` naming the flag, the value and what is allowed); 130 on Ctrl-C (SIGINT), with one line
+``oscillator_lab: interrupted``.
 """
 
 from __future__ import annotations
@@ -53,6 +60,8 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
+
+from node_support.cli import ArgumentParser
 
 from . import analysis
 from .conditions import matsuoka_2011_frequency_hz
@@ -92,13 +101,15 @@ _DURATION = {'neuron': 50.0, 'two_neuron': 200.0, 'four_neuron_a': 200.0,
              'four_neuron_b': 200.0, 'cpg4': 20.0, 'van_der_pol': 60.0, 'vdp4': 10.0}
 _DT = {'neuron': 0.01, 'two_neuron': 0.01, 'four_neuron_a': 0.01, 'four_neuron_b': 0.01,
        'cpg4': 0.001, 'van_der_pol': 0.01, 'vdp4': 0.001}
+MAX_SAMPLES = 1_000_000
+"""The most samples (--duration / --dt) of one run: every sample of every output is kept."""
 _CPG_OPTION_NAMES = {'tau': 'tau_membrane', 'tau_prime': 'tau_adaptation',
                      'beta': 'adaptation_gain', 'u': 'tonic_input', 'w': 'w_extensor_flexor'}
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (kept separate so tests and docs can inspect it)."""
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog='oscillator_lab',
         description='Simulate the oscillators of thesis chapter 4 and the two CPGs.',
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -273,8 +284,11 @@ def run(argv: Sequence[str] | None = None) -> dict:
     dt = _DT[network] if args.dt is None else args.dt
     if not (math.isfinite(dt) and dt > 0.0):
         raise LabError(f'--dt {dt} must be > 0 (s)')
-    if not (math.isfinite(duration) and duration >= 4.0 * dt):
-        raise LabError(f'--duration {duration} must be at least four steps of --dt {dt} (s)')
+    # checked before anything is allocated: every sample is kept
+    low, high = 4.0 * dt, MAX_SAMPLES * dt
+    if not (math.isfinite(duration) and low <= duration <= high):
+        raise LabError(f'--duration {duration:g} s is out of range; allowed: [{low:g}, {high:g}] '
+                       f's at --dt {dt:g} s (4 to {MAX_SAMPLES} samples)')
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
         try:
@@ -336,6 +350,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as error:  # LabError, bad parameter values from the core
         print(f'oscillator_lab: error: {error}', file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print('oscillator_lab: interrupted', file=sys.stderr)
+        return 130
     as_json = report.pop('_json')
     for message in report['warnings']:
         print(f'warning: {message}', file=sys.stderr)

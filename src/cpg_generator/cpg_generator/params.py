@@ -392,18 +392,45 @@ def _flatten(prefix: str, values: Mapping[str, Any], out: dict[str, Any]) -> Non
             out[full] = value
 
 
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """A YAML error as one line: the problem and where (PyYAML's text spans several)."""
+    problem, mark = getattr(exc, 'problem', None), getattr(exc, 'problem_mark', None)
+    if problem and mark is not None:
+        return f'{problem} (line {mark.line + 1}, column {mark.column + 1})'
+    return ' '.join(str(exc).split()).replace('in "<unicode string>", ', 'at ')
+
+
 def load_params_file(path: str | Path) -> dict[str, dict[str, Any]]:
     """Read a ROS 2 params file into ``{node_name: {param: value}}``.
 
     Nested parameter namespaces are flattened with dots, as rclpy does. Raises ValueError
-    when the file is not a mapping of ``node: {ros__parameters: {...}}``.
+    naming the file and the problem (one line) when it is missing, a folder, unreadable, not
+    text, not valid YAML or not a mapping of ``node: {ros__parameters: {...}}``.
     """
     path = Path(path)
-    with path.open(encoding='utf-8') as stream:
-        document = yaml.safe_load(stream)
+    if path.is_dir():
+        raise ValueError(f'{path}: is a folder, not a params file')
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f'{path}: no such file') from None
+    except OSError as exc:
+        raise ValueError(f'{path}: cannot read: {exc.strerror or exc}') from None
+    try:
+        if b'\0' in raw:
+            raise UnicodeError
+        text = raw.decode('utf-8')
+    except UnicodeError:
+        raise ValueError(f'{path}: not a text file (binary data); expected a ROS 2 params '
+                         'YAML file') from None
+    try:
+        document = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ValueError(f'{path}: not valid YAML: {_yaml_problem(exc)}') from None
     if not isinstance(document, Mapping):
-        raise ValueError(f'{path}: expected a mapping of node names, got '
-                         f'{type(document).__name__}')
+        found = 'an empty file' if document is None else f'a {type(document).__name__}'
+        raise ValueError(f'{path}: not a ROS 2 params file: expected a mapping of node names '
+                         f'to {{ros__parameters: ...}}, got {found}')
     result: dict[str, dict[str, Any]] = {}
     for node_name, section in document.items():
         if not isinstance(section, Mapping) or 'ros__parameters' not in section:

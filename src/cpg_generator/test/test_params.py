@@ -166,3 +166,32 @@ def load_preset_from(directory, path):
     nodes = load_params_file(path)
     if 'cpg_node' not in nodes:
         raise ValueError(f"{path}: no section for node 'cpg_node'")
+
+
+@pytest.mark.parametrize('name, content, problem', [
+    ('malformed.yaml', 'cpg_node:\n  ros__parameters: {tonic_input: [1,\n',
+     "not valid YAML: expected the node content, but found '<stream end>' (line 3, column 1)"),
+    ('tabs.yaml', 'cpg_node:\n\tros__parameters: {}\n', 'not valid YAML'),
+    ('notes.txt', 'some notes\n', 'not a ROS 2 params file'),
+    ('list.yaml', '- 1\n- 2\n', 'got a list'),
+    ('empty.yaml', '', 'got an empty file'),
+    ('image.png', b'\x89PNG\r\n\x1a\n\x00\x00\xff', 'not a text file'),
+    ('control.yaml', 'a: \x07\n', 'not valid YAML: unacceptable character'),
+])
+def test_load_params_file_names_the_file_and_the_problem(tmp_path, name, content, problem):
+    path = tmp_path / name
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        path.write_text(content)
+    with pytest.raises(ValueError) as error:
+        load_params_file(path)
+    assert str(error.value).startswith(f'{path}: ') and problem in str(error.value)
+    assert '\n' not in str(error.value)
+
+
+def test_load_params_file_names_a_folder_and_a_missing_file(tmp_path):
+    with pytest.raises(ValueError, match=f'^{tmp_path}: is a folder, not a params file$'):
+        load_params_file(tmp_path)
+    with pytest.raises(ValueError, match=f'^{tmp_path / "none.yaml"}: no such file$'):
+        load_params_file(tmp_path / 'none.yaml')

@@ -1,0 +1,46 @@
+"""Command-line helpers of the workspace's tools (gait_eval, gait_report, bag_info, topic_echo,
+oscillator_lab): one-line errors and checked numbers. Pure: argparse and math only.
+
+A bad option or value prints one line on stderr, ``PROG: error: MESSAGE``, and exits with
+status 2 (argparse's convention); no usage block, no traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse.ArgumentParser whose errors are one line, ``PROG: error: ...``, exit 2."""
+
+    def error(self, message):
+        self.exit(2, f'{self.prog}: error: {message} (see {self.prog} --help)\n')
+
+
+def number(low: float = -math.inf, high: float = math.inf, unit: str = '',
+           low_open: bool = False):
+    """An argparse ``type``: a finite float in [low, high] (or (low, high] with `low_open`;
+    `high` inf: any finite value above `low`).
+
+    A bad value is reported by argparse as ``argument --flag: VALUE is not ...; allowed:
+    RANGE UNIT`` (one line with :class:`ArgumentParser`).
+    """
+    if high == math.inf:
+        allowed = f"{'>' if low_open else '>='} {low:g}"
+    else:
+        allowed = f"{'(' if low_open else '['}{low:g}, {high:g}]"
+    allowed += f' {unit}' if unit else ''
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not a number; allowed: '
+                                             f'{allowed}') from None
+        if not math.isfinite(value) or value < low or value > high \
+                or (low_open and value == low):
+            raise argparse.ArgumentTypeError(f'{text} is out of range; allowed: {allowed}')
+        return value
+
+    parse.__name__ = 'number'
+    return parse
