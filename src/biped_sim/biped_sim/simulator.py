@@ -69,6 +69,8 @@ class BipedSim:
         fall_tilt_deg: trunk tilt from vertical (deg) beyond which it counts as fallen,
             range (0, 180].
         ground: GroundContactParams of the explicit spring-damper ground.
+        mass_scale: every link's mass and inertia times this, range [0.5, 2]: a model error
+            to test a gait against (1 is Table 5.1).
 
     State arrays (numpy, updated in place by construction, ``reset()`` and ``step()``; copy
     them to keep a value; read-only):
@@ -87,7 +89,7 @@ class BipedSim:
     def __init__(self, terrain: TerrainSpec = TerrainSpec(), control_period=0.001,
                  physics_timestep=0.0005, torque_limits=None, initial_pose=None,
                  fall_height=DEFAULT_FALL_HEIGHT_M, fall_tilt_deg=DEFAULT_FALL_TILT_DEG,
-                 ground: GroundContactParams = GroundContactParams()):
+                 ground: GroundContactParams = GroundContactParams(), mass_scale=1.0):
         if not isinstance(terrain, TerrainSpec):
             raise ValueError(f'terrain={terrain!r} must be a TerrainSpec')
         _check_number('physics_timestep', physics_timestep, 1e-5, 0.002)
@@ -98,11 +100,11 @@ class BipedSim:
                              f'physics_timestep={physics_timestep}')
         _check_number('fall_height', fall_height, 0.0, 0.3)
         _check_number('fall_tilt_deg', fall_tilt_deg, 1e-9, 180.0)
+        _check_number('mass_scale', mass_scale, 0.5, 2.0)
         self.control_period = float(control_period)
         self.physics_timestep = float(physics_timestep)
         self._substeps = int(round(substeps))
         self._physics_ns = int(round(physics_timestep * _NS_PER_S))
-        self._control_ns = self._substeps * self._physics_ns
         self.fall_height = float(fall_height)
         self.fall_tilt_deg = float(fall_tilt_deg)
         self._cos_fall_tilt = math.cos(math.radians(fall_tilt_deg))
@@ -114,6 +116,9 @@ class BipedSim:
         self.terrain.bind_model(self.model)
         model = self.model
         model.opt.timestep = self.physics_timestep
+        if mass_scale != 1.0:
+            model.body_mass[:] *= mass_scale
+            model.body_inertia[:] *= mass_scale
         # No silent auto-reset on divergence: step() detects it and raises SimulationDiverged.
         model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
         # The soles touch the ground only through the explicit spring-damper model.
@@ -123,6 +128,8 @@ class BipedSim:
             model.geom_conaffinity[geom] = 0
         self.data = mujoco.MjData(model)
         data = self.data
+        if mass_scale != 1.0:
+            mujoco.mj_setConst(model, data)  # subtree masses and the rest derived from them
 
         self._check_joint_layout()
         self.torque_limits = self._torque_limits(torque_limits)
@@ -212,6 +219,11 @@ class BipedSim:
 
     # ------------------------------------------------------------------------------ API
     @property
+    def physics_step_ns(self):
+        """The physics step in integer nanoseconds (``physics_timestep``)."""
+        return self._physics_ns
+
+    @property
     def joint_names(self):
         """JOINT_NAMES, the order of every length-10 array."""
         return JOINT_NAMES
@@ -251,12 +263,18 @@ class BipedSim:
                    / self.ground.params.stiffness)
         data.qpos[2] -= lowest + sinkage
 
-    def step(self, torques):
-        """Hold ``torques`` (10, N m, JOINT_NAMES order) for one control period.
+    def step(self, torques, physics_steps=None):
+        """Hold ``torques`` (10, N m, JOINT_NAMES order) for one control period, or for
+        ``physics_steps`` physics steps (a positive integer) when given.
 
         Non-finite values or a wrong length raise ValueError (nothing is applied); values are
         clamped to the torque limits. Raises SimulationDiverged if the physics blows up.
         """
+        if physics_steps is None:
+            physics_steps = self._substeps
+        elif isinstance(physics_steps, bool) or not (isinstance(physics_steps, (int, np.integer))
+                                                     and physics_steps >= 1):
+            raise ValueError(f'physics_steps={physics_steps!r} must be an integer >= 1')
         command = self._command
         if len(torques) != JOINT_COUNT:
             raise ValueError(f'torques has {len(torques)} values, expected {JOINT_COUNT} '
@@ -277,14 +295,14 @@ class BipedSim:
         physics_ns = self._physics_ns
         # Ground forces of the current state, again: a viewer sync() may have zeroed them.
         self.ground.reapply()
-        for _ in range(self._substeps):
+        for _ in range(physics_steps):
             if self._push_end_ns is not None:
                 self._update_push()
             step2(model, data)
             step1(model, data)
             apply_ground()
             self._physics_time_ns += physics_ns
-        self.time_ns += self._control_ns
+        self.time_ns += physics_steps * physics_ns
         if self._count_divergence_warnings() != self._warning_counts:
             self._warning_counts = self._count_divergence_warnings()
             raise SimulationDiverged(

@@ -8,7 +8,8 @@ from .controller import PostureController
 from .joints import CPG_JOINT_NAMES, JOINT_NAMES, JointIndexCache, joint_index_map
 from .laws import DOUBLE_SUPPORT_TRUNK_SHARE, TRUNK_TERM_SIGN
 from .orientation import (
-    trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro, trunk_yaw_from_quaternion,
+    trunk_angles_from_imu, trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
+    trunk_yaw_from_quaternion,
 )
 from .parameters import (
     PARAMETER_SPECS, SPECS_BY_NAME, ParameterSpec, PostureControllerParams,
@@ -20,6 +21,6 @@ __all__ = [
     'CPG_JOINT_NAMES', 'DOUBLE_SUPPORT_TRUNK_SHARE', 'JOINT_NAMES', 'PARAMETER_SPECS',
     'SPECS_BY_NAME', 'TRUNK_TERM_SIGN', 'JointIndexCache', 'ParameterSpec',
     'PostureController', 'PostureControllerParams', 'StanceDetector', 'joint_index_map',
-    'trunk_pitch_from_quaternion', 'trunk_pitch_rate_from_gyro', 'trunk_yaw_from_quaternion',
+    'trunk_angles_from_imu', 'trunk_pitch_from_quaternion', 'trunk_pitch_rate_from_gyro', 'trunk_yaw_from_quaternion',
     'validate_parameter',
 ]

@@ -89,3 +89,13 @@ def trunk_pitch_rate_from_gyro(x: float, y: float, z: float, w: float,
     # atan2 is scale invariant, so the quaternion needs no normalisation here.
     roll = math.atan2(2.0 * (w * x + y * z), w * w - x * x - y * y + z * z)
     return gyro_y * math.cos(roll) - gyro_z * math.sin(roll)
+
+
+def trunk_angles_from_imu(x: float, y: float, z: float, w: float, wx: float, wy: float,
+                          wz: float) -> tuple[float, float, float]:
+    """(pitch [rad], pitch rate [rad/s], yaw [rad]) of the trunk from the IMU's orientation
+    quaternion (x, y, z, w, world frame) and gyro (wx, wy, wz, trunk frame): what the
+    controller node and the harness both feed PostureController.compute."""
+    return (trunk_pitch_from_quaternion(x, y, z, w),
+            trunk_pitch_rate_from_gyro(x, y, z, w, wx, wy, wz),
+            trunk_yaw_from_quaternion(x, y, z, w))
