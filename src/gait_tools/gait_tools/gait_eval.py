@@ -3,48 +3,114 @@
     gait_eval [--terrain level|slope|slope_down_up|uneven] [--slope-deg D] [--transition-m X]
               [--roughness M] [--seed S] [--duration S] [--preset NAME | --params FILE.yaml]
               [--push-time T --push-impulse NS --push-direction forward|backward|left|right]
-              [--json]
+              [--control-period S] [--latency-ms MS] [--jitter-ms MS] [--mass-scale X]
+              [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M] [--friction MU]
+              [--imu-noise RAD] [--json]
 
 The same cores as biped_sim_node, cpg_node and posture_controller_node, composed in one
-process (gait_tools.harness), at the nodes' control period. With --json, one JSON object on
+process (gait_tools.harness), at the nodes' control period; or with what a real robot adds:
+another control period, a command latency with jitter (the torque computed from the state at
+t acts from t + latency, the previous one held until then), and model error. The JSON echoes
+these settings (control_period_s, latency_ms, jitter_ms, mass_scale, ground_stiffness,
+ground_damping, friction, imu_noise_rad). With --json, one JSON object on
 stdout (keys documented in the README); otherwise a progress line on stderr and a readable
 summary on stdout. A fall (trunk centre below biped_sim's fall_height above the ground, or
 tilted past fall_tilt_deg) ends the run, and the metrics say so.
+
+Exit status: 0; 2 for a bad option, value, flag combination, preset or preset file (one line
+`gait_eval: error: ...` naming the flag, the value and the allowed range, or the file and the
+problem; every number is checked, also one the terrain ignores); 130 on Ctrl-C.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
-from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
+from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
+                               MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
+from cpg_generator.params import load_params_file
+from node_support.cli import ArgumentParser, number
 
-from gait_tools.harness import PUSH_DIRECTIONS, ClosedLoop, Push, load_preset
+from gait_tools.harness import (MAX_DURATION_S, MAX_PUSH_IMPULSE_NS, PUSH_DIRECTIONS, ClosedLoop,
+                                Preset, Push, load_preset)
+from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
+                                     GROUND_DAMPING_RANGE_NS_PER_M,
+                                     GROUND_STIFFNESS_RANGE_N_PER_M, IMU_NOISE_RANGE_RAD,
+                                     JITTER_RANGE_S, LATENCY_RANGE_S, MASS_SCALE_RANGE,
+                                     LoopTiming, ModelError)
 
 DEFAULT_PRESET = 'default'
+PHYSICS_STEP_S = 0.0005
+"""The simulator's physics step (biped_sim_node's physics_timestep default, thesis T_s)."""
+_MODEL = ModelError()
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog='gait_eval', description=__doc__.split('\n')[0])
+def _ms(range_s: tuple[float, float]) -> tuple[float, float]:
+    return range_s[0] * 1e3, range_s[1] * 1e3
+
+
+def build_parser() -> ArgumentParser:
+    parser = ArgumentParser(prog='gait_eval', description=__doc__.split('\n')[0])
     parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level')
-    parser.add_argument('--slope-deg', type=float, default=10.0,
+    parser.add_argument('--slope-deg', type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, 'deg'),
+                        default=10.0,
                         help="incline [deg]: 'slope' positive uphill; 'slope_down_up' uses "
                         'the magnitude (default 10)')
-    parser.add_argument('--transition-m', type=float, default=1.0,
+    parser.add_argument('--transition-m', type=number(MIN_TRANSITION_M, MAX_TRANSITION_M, 'm'),
+                        default=1.0,
                         help="'slope_down_up': length of the downhill part [m] (default 1)")
-    parser.add_argument('--roughness', type=float, default=0.003,
+    parser.add_argument('--roughness', type=number(0.0, MAX_ROUGHNESS_M, 'm'), default=0.003,
                         help="'uneven': height amplitude [m] (default 0.003)")
     parser.add_argument('--seed', type=int, default=0, help="'uneven': height-field seed")
-    parser.add_argument('--duration', type=float, default=30.0, help='sim time [s] (30)')
+    parser.add_argument('--duration', type=number(0.0, MAX_DURATION_S, 's', low_open=True),
+                        default=30.0, help='sim time [s] (30)')
     group = parser.add_mutually_exclusive_group()
     group.add_argument('--preset', default=None,
                        help=f'preset name in share/cpg_generator/config ({DEFAULT_PRESET})')
     group.add_argument('--params', default=None, help='a preset file (ROS 2 params YAML)')
-    parser.add_argument('--push-time', type=float, default=None, help='push at [s]')
-    parser.add_argument('--push-impulse', type=float, default=None, help='impulse [N s]')
+    parser.add_argument('--push-time', type=number(0.0, MAX_DURATION_S, 's'), default=None,
+                        help='push at [s], before --duration')
+    parser.add_argument('--push-impulse', type=number(0.0, MAX_PUSH_IMPULSE_NS, 'N s'),
+                        default=None, help='impulse [N s]')
     parser.add_argument('--push-direction', choices=list(PUSH_DIRECTIONS), default='forward')
+    robot = parser.add_argument_group(
+        "a real robot's loop and model error (gait_tools.robot_timing; defaults: the graph's "
+        'lockstep on the model itself)')
+    robot.add_argument('--control-period', type=number(*CONTROL_PERIOD_RANGE_S, 's'),
+                       default=None, metavar='S',
+                       help="controller period [s], a multiple of the 0.5 ms physics step "
+                       "(default: the preset's, 0.001)")
+    robot.add_argument('--latency-ms', type=number(*_ms(LATENCY_RANGE_S), 'ms'), default=0.0,
+                       metavar='MS', help='from a state to the torque that answers it acting '
+                       '[ms] (0)')
+    robot.add_argument('--jitter-ms', type=number(*_ms(JITTER_RANGE_S), 'ms'), default=0.0,
+                       metavar='MS', help='each latency plus U(0, MS) [ms], seeded by --seed (0)')
+    robot.add_argument('--mass-scale', type=number(*MASS_SCALE_RANGE), default=1.0,
+                       metavar='X', help="every link's mass and inertia times X (1)")
+    robot.add_argument('--ground-stiffness', type=number(*GROUND_STIFFNESS_RANGE_N_PER_M, 'N/m'),
+                       default=_MODEL.ground_stiffness, metavar='N_PER_M',
+                       help=f'total normal ground stiffness [N/m] ({_MODEL.ground_stiffness:g}, '
+                       'thesis section 5.3)')
+    robot.add_argument('--ground-damping', type=number(*GROUND_DAMPING_RANGE_NS_PER_M, 'N s/m'),
+                       default=_MODEL.ground_damping, metavar='NS_PER_M',
+                       help=f'total normal ground damping [N s/m] ({_MODEL.ground_damping:g})')
+    robot.add_argument('--friction', type=number(*FRICTION_RANGE), default=_MODEL.friction,
+                       metavar='MU', help=f'ground friction coefficient ({_MODEL.friction:g})')
+    robot.add_argument('--imu-noise', type=number(*IMU_NOISE_RANGE_RAD, 'rad'), default=0.0,
+                       metavar='RAD', help='Gaussian noise on the trunk pitch [rad] and pitch '
+                       'rate [rad/s] the controller sees, seeded by --seed (0)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     return parser
+
+
+def robot_from_args(args) -> tuple[LoopTiming, ModelError]:
+    """The LoopTiming and ModelError the command line asks for."""
+    timing = LoopTiming(control_period_s=args.control_period, latency_s=args.latency_ms / 1e3,
+                        jitter_s=args.jitter_ms / 1e3, seed=args.seed)
+    model = ModelError(mass_scale=args.mass_scale, ground_stiffness=args.ground_stiffness,
+                       ground_damping=args.ground_damping, friction=args.friction,
+                       imu_noise_rad=args.imu_noise)
+    return timing, model
 
 
 def terrain_from_args(args) -> TerrainSpec:
@@ -60,13 +126,27 @@ def main(argv=None) -> int:
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     if (args.push_time is None) != (args.push_impulse is None):
         parser.error('--push-time and --push-impulse go together')
+    if args.push_time is not None and args.push_time >= args.duration:
+        parser.error(f'argument --push-time: {args.push_time:g} s is not before --duration '
+                     f'{args.duration:g} s (the run would end before the push)')
+    if not 0 <= args.seed <= MAX_SEED:
+        parser.error(f'argument --seed: {args.seed} is out of range; allowed: [0, {MAX_SEED}]')
+    if args.control_period is not None:
+        steps = args.control_period / PHYSICS_STEP_S
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            parser.error(f'argument --control-period: {args.control_period:g} s is not a '
+                         f'multiple of the {PHYSICS_STEP_S:g} s physics step')
     try:
         terrain = terrain_from_args(args)
-        preset = load_preset(args.params or args.preset or DEFAULT_PRESET)
-        loop = ClosedLoop(preset, terrain)
         push = None if args.push_time is None else Push(args.push_time, args.push_impulse,
                                                         args.push_direction)
-    except (ValueError, FileNotFoundError) as exc:
+        if args.params is not None:  # always a file, even one named like a preset
+            preset = Preset(load_params_file(args.params), source=args.params)
+        else:
+            preset = load_preset(args.preset or DEFAULT_PRESET)
+        timing, model = robot_from_args(args)
+        loop = ClosedLoop(preset, terrain, timing, model)  # its errors name the preset's file
+    except ValueError as exc:
         print(f'gait_eval: error: {exc}', file=sys.stderr)
         return 2
 
@@ -84,6 +164,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print('\ngait_eval: interrupted', file=sys.stderr)
         return 130
+    result.update(loop.settings())
     if args.json:
         print(json.dumps(result))
         return 0

@@ -1,24 +1,33 @@
 """The in-process closed loop: the same cores the three nodes wrap, composed in one process.
 
-Per control period, exactly what the graph does in sync mode:
+Per control period, exactly what the graph does in sync mode, through the same per-tick
+functions the nodes call:
 
 1. the simulator's state of tick t (biped_sim.BipedSim arrays);
-2. the CPG update (cpg_node): dt = stamp difference (0 on the first tick), hip/knee angles
-   and rates as feedback, stance per leg from the foot normal force
-   (cpg_generator.stance.leg_in_stance);
+2. the CPG update (cpg_node): cpg_generator.tick.cpg_tick with dt = stamp difference (0 on
+   the first tick), hip/knee angles and rates as feedback, stance per leg from the foot
+   normal force;
 3. the controller (posture_controller_node): trunk pitch, pitch rate and yaw from the IMU
-   quaternion and gyro, PostureController.compute;
-4. the simulator holds those torques for one control period.
+   (posture_controller.trunk_angles_from_imu), PostureController.compute;
+4. the torques go down the command link (biped_sim.command_link, as in biped_sim_node): with
+   no latency the simulator holds them for the next control period; with a latency they act
+   that much later, the previous command held until then.
+
+What a real robot adds (gait_tools.robot_timing) is optional: another control period, a
+command latency with jitter, and model error (masses, ground, friction, IMU noise).
 
 No ROS import: the harness runs many times faster than real time, which is what makes the
 gait searchable (gait_search) and the graph testable against it.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import os
 import time
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -28,14 +37,14 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.simulator import BipedSim, SimulationDiverged
 from biped_sim.terrain import SLOPE_START_M, TerrainSpec
 from cpg_generator.factory import create_cpg
-from cpg_generator.matsuoka import CpgDivergedError
 from cpg_generator.params import CPG_JOINT_NAMES, load_params_file, preset_path
-from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
+from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
+from cpg_generator.tick import cpg_tick
 from posture_controller import (PostureController, PostureControllerParams,
-                                trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
-                                trunk_yaw_from_quaternion)
+                                trunk_angles_from_imu)
 
 from gait_tools import metrics
+from gait_tools.robot_timing import LoopTiming, ModelError
 
 # Node parameters that configure the node, not the core (the harness has no topics).
 CPG_NODE_ONLY = ('mode', 'joint_names', 'stance_force_threshold', 'use_sim_time')
@@ -47,6 +56,9 @@ PUSH_WINDOW_S = 0.1
 """Pushes are a constant force over this window: force = impulse / PUSH_WINDOW_S."""
 PUSH_DIRECTIONS = {'forward': (1.0, 0.0, 0.0), 'backward': (-1.0, 0.0, 0.0),
                    'left': (0.0, 1.0, 0.0), 'right': (0.0, -1.0, 0.0)}
+MAX_PUSH_IMPULSE_NS = 100.0
+MAX_DURATION_S = 3600.0
+"""The longest run [s of sim time]."""
 
 _CPG_INDEX = [JOINT_NAMES.index(name) for name in CPG_JOINT_NAMES]
 
@@ -65,19 +77,54 @@ class Push:
                              f'{list(PUSH_DIRECTIONS)}')
         if not (math.isfinite(self.time_s) and self.time_s >= 0):
             raise ValueError(f'push time={self.time_s} s must be >= 0')
-        if not (math.isfinite(self.impulse_ns) and 0 <= self.impulse_ns <= 100):
-            raise ValueError(f'push impulse={self.impulse_ns} N s out of range [0, 100]')
+        if not (math.isfinite(self.impulse_ns) and 0 <= self.impulse_ns <= MAX_PUSH_IMPULSE_NS):
+            raise ValueError(f'push impulse={self.impulse_ns} N s out of range '
+                             f'[0, {MAX_PUSH_IMPULSE_NS:g}]')
 
 
-def load_preset(name_or_path: str) -> dict[str, dict[str, Any]]:
-    """A preset (name in share/cpg_generator/config, or a params-file path) by node name."""
-    path = name_or_path if name_or_path.endswith(('.yaml', '.yml')) else \
-        preset_path(name_or_path)
-    return load_params_file(path)
+class Preset(dict):
+    """A preset by node name ({node: {param: value}}) that remembers its file (`source`), so
+    ClosedLoop's errors about its values can name the file."""
+
+    def __init__(self, sections: Mapping[str, Mapping[str, Any]], source: str | None = None):
+        super().__init__(sections)
+        self.source = source
+
+
+def load_preset(name_or_path: str | os.PathLike) -> Preset:
+    """A preset: a params file, or a name in share/cpg_generator/config.
+
+    Anything that exists as a path, ends in .yaml/.yml or holds a '/' is read as a file, so a
+    folder, a text or a binary file is reported as such. Raises ValueError naming the file
+    (or the unknown preset name) and the problem, in one line.
+    """
+    text = os.fspath(name_or_path)
+    is_file = text.endswith(('.yaml', '.yml')) or '/' in text or os.path.lexists(text)
+    path = Path(text) if is_file else preset_path(text)
+    return Preset(load_params_file(path), source=text if is_file else str(path))
 
 
 def _without(section: Mapping[str, Any], keys) -> dict[str, Any]:
     return {k: v for k, v in section.items() if k not in keys}
+
+
+@contextlib.contextmanager
+def _section(node: str):
+    """Name the node section in a core's error; a wrong type there is a bad value too."""
+    try:
+        yield
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f'{node}: {exc}') from None
+
+
+def _stance_force(value) -> float:
+    """cpg_node's stance_force_threshold, checked as the node checks it."""
+    low, high = STANCE_FORCE_THRESHOLD_RANGE_N
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not (math.isfinite(value) and low <= value <= high):
+        raise ValueError(f'cpg_node: stance_force_threshold={value!r} out of range; allowed: '
+                         f'[{low}, {high}] (N)')
+    return float(value)
 
 
 def segment_boundaries(terrain: TerrainSpec) -> list[tuple[str, float, float]] | None:
@@ -91,25 +138,70 @@ def segment_boundaries(terrain: TerrainSpec) -> list[tuple[str, float, float]] |
 class ClosedLoop:
     """Simulator, CPG and controller cores wired as the ROS graph wires the nodes."""
 
-    def __init__(self, preset: Mapping[str, Mapping[str, Any]], terrain: TerrainSpec):
-        cpg_values = dict(preset.get('cpg_node', {}))
-        controller_values = dict(preset.get('posture_controller_node', {}))
-        sim_values = dict(preset.get('biped_sim_node', {}))
+    def __init__(self, preset: Mapping[str, Mapping[str, Any]], terrain: TerrainSpec,
+                 timing: LoopTiming = LoopTiming(), model: ModelError = ModelError()):
+        """Build the three cores from `preset` ({node: {param: value}}, e.g. load_preset's).
+
+        `timing` (control period, command latency and jitter) and `model` (mass, ground,
+        friction, IMU noise) are what a real robot adds (gait_tools.robot_timing); the
+        defaults are the graph's lockstep on the model itself.
+
+        Raises ValueError (and no other exception) for a bad preset: the message names the
+        file (a Preset's `source`), the node section, the parameter and the problem.
+        """
+        source = getattr(preset, 'source', None)
+        self.timing, self.model = timing, model
+        try:
+            self._build(preset, terrain)
+        except ValueError as exc:
+            raise ValueError(f'{source}: {exc}' if source else str(exc)) from None
+
+    def _build(self, preset, terrain):
+        if not isinstance(preset, Mapping):
+            raise ValueError(f'a preset maps node names to parameters; got '
+                             f'{type(preset).__name__}')
+        sections = {}
+        for node in ('cpg_node', 'posture_controller_node', 'biped_sim_node'):
+            sections[node] = preset.get(node, {})
+            if not isinstance(sections[node], Mapping):
+                raise ValueError(f'{node}: expected a mapping of parameters, got '
+                                 f'{sections[node]!r}')
+        cpg_values = dict(sections['cpg_node'])
+        controller_values = dict(sections['posture_controller_node'])
+        sim_values = dict(sections['biped_sim_node'])
         unknown = sorted(set(sim_values) - set(SIM_KEYS) - {'mode', 'use_sim_time'})
         if unknown:
             raise ValueError(f'biped_sim_node section: parameters {unknown} are not used by '
                              f'the harness (known: {list(SIM_KEYS)})')
-        self.stance_force = float(cpg_values.get('stance_force_threshold',
-                                                 STANCE_FORCE_THRESHOLD_N))
+        self.stance_force = _stance_force(cpg_values.get('stance_force_threshold',
+                                                         STANCE_FORCE_THRESHOLD_N))
         self.terrain = terrain
-        self.cpg = create_cpg(_without(cpg_values, CPG_NODE_ONLY))
-        self.controller = PostureController(PostureControllerParams.from_dict(
-            _without(controller_values, CONTROLLER_NODE_ONLY)))
+        with _section('cpg_node'):
+            self.cpg = create_cpg(_without(cpg_values, CPG_NODE_ONLY))
+        with _section('posture_controller_node'):
+            self.controller = PostureController(PostureControllerParams.from_dict(
+                _without(controller_values, CONTROLLER_NODE_ONLY)))
         sim_kwargs = {k: sim_values[k] for k in SIM_KEYS if k in sim_values}
         if 'initial_pose' in sim_kwargs and not sim_kwargs['initial_pose']:
             sim_kwargs['initial_pose'] = None
-        self.sim = BipedSim(terrain=terrain, **sim_kwargs)
+        if self.timing.control_period_s is not None:
+            sim_kwargs['control_period'] = self.timing.control_period_s
+        with _section('biped_sim_node'):
+            self.sim = BipedSim(terrain=terrain, ground=self.model.ground(),
+                                mass_scale=self.model.mass_scale, **sim_kwargs)
+        self.link = self.timing.command_link(self.sim.physics_step_ns, len(JOINT_NAMES))
         self.monitor = GaitMonitor()
+
+    def settings(self) -> dict[str, float]:
+        """The timing and model this loop runs with, in gait_eval's JSON keys and units."""
+        return {'control_period_s': self.sim.control_period,
+                'latency_ms': self.timing.latency_s * 1e3,
+                'jitter_ms': self.timing.jitter_s * 1e3,
+                'mass_scale': self.model.mass_scale,
+                'ground_stiffness': self.model.ground_stiffness,
+                'ground_damping': self.model.ground_damping,
+                'friction': self.model.friction,
+                'imu_noise_rad': self.model.imu_noise_rad}
 
     def run(self, duration_s: float, push: Push | None = None,
             progress: Callable[[dict], None] | None = None,
@@ -117,10 +209,12 @@ class ClosedLoop:
         """Run from the home pose for `duration_s` of sim time or until the robot falls.
 
         Returns the summary of gait_tools.metrics.summary; with `record`, also 'trace':
-        arrays of time, joint positions/velocities/efforts, CPG targets, trunk x/z/pitch.
+        per tick, time, joint positions/velocities/efforts (efforts: the torque that acted
+        in the period before), CPG targets, the controller's command, trunk position and
+        pitch.
         """
-        if not (math.isfinite(duration_s) and 0 < duration_s <= 3600):
-            raise ValueError(f'duration={duration_s} s out of range (0, 3600]')
+        if not (math.isfinite(duration_s) and 0 < duration_s <= MAX_DURATION_S):
+            raise ValueError(f'duration={duration_s} s out of range (0, {MAX_DURATION_S:g}]')
         sim, cpg, controller, monitor = self.sim, self.cpg, self.controller, self.monitor
         sim.reset()
         cpg.reset()
@@ -136,6 +230,11 @@ class ClosedLoop:
         orientation, gyro = sim.imu_orientation, sim.imu_angular_velocity
         left, right = sim.left_foot_wrench, sim.right_foot_wrench
         threshold = self.stance_force
+        link = self.link
+        link.reset()
+        period_ns = int(round(sim.control_period * 1e9))
+        imu_noise = self.model.imu_noise_rad
+        noise = np.random.default_rng(self.timing.seed)
         last_ns = None
         fell, fall_time = False, None
         wall_start = time.perf_counter()
@@ -146,24 +245,23 @@ class ClosedLoop:
             # cpg_node
             dt = 0.0 if last_ns is None else (t_ns - last_ns) * 1e-9
             last_ns = t_ns
-            try:
-                targets = cpg.step(dt, positions[_CPG_INDEX], velocities[_CPG_INDEX],
-                                   leg_in_stance(left[2], threshold),
-                                   leg_in_stance(right[2], threshold))
-            except CpgDivergedError:
-                cpg.reset()
-                targets = cpg.targets
+            cpg_tick(cpg, dt, positions[_CPG_INDEX], velocities[_CPG_INDEX], left[2], right[2],
+                     threshold)
+            targets = cpg.targets
             # posture_controller_node
-            x, y, z, w = orientation.tolist()
-            pitch = trunk_pitch_from_quaternion(x, y, z, w)
-            pitch_rate = trunk_pitch_rate_from_gyro(x, y, z, w, *gyro.tolist())
+            pitch, pitch_rate, yaw = trunk_angles_from_imu(*orientation.tolist(),
+                                                           *gyro.tolist())
+            if imu_noise:
+                pitch += imu_noise * noise.standard_normal()
+                pitch_rate += imu_noise * noise.standard_normal()
             torques = controller.compute(positions, velocities, targets, pitch, pitch_rate,
-                                         left[2], right[2], trunk_yaw_from_quaternion(x, y, z, w))
+                                         left[2], right[2], yaw)
+            link.send(t_ns, torques)
             times[n] = t_ns / 1e9
             trunk_x[n] = sim.trunk_position[0]
             hip_target[n] = targets[0]
             if trace is not None:
-                trace.store(n, t_ns, sim, targets, pitch)
+                trace.store(n, t_ns, sim, targets, pitch, torques)
             if fell or n == ticks:
                 break
             if push_tick is not None and n == push_tick:
@@ -172,7 +270,8 @@ class ClosedLoop:
                                PUSH_WINDOW_S)
             # biped_sim_node
             try:
-                sim.step(torques)
+                for steps, acting in link.hold(t_ns, t_ns + period_ns):
+                    sim.step(acting, steps)
             except SimulationDiverged:
                 fell, fall_time = True, sim.time_ns / 1e9
                 break
@@ -212,15 +311,17 @@ class _Trace:
         self.velocities = np.zeros((size, len(JOINT_NAMES)))
         self.efforts = np.zeros((size, len(JOINT_NAMES)))
         self.targets = np.zeros((size, len(CPG_JOINT_NAMES)))
+        self.commands = np.zeros((size, len(JOINT_NAMES)))
         self.trunk = np.zeros((size, 3))
         self.pitch = np.zeros(size)
 
-    def store(self, n, t_ns, sim, targets, pitch):
+    def store(self, n, t_ns, sim, targets, pitch, commands):
         self.time_ns[n] = t_ns
         self.positions[n] = sim.joint_positions
         self.velocities[n] = sim.joint_velocities
         self.efforts[n] = sim.joint_efforts
         self.targets[n] = targets
+        self.commands[n] = commands
         self.trunk[n] = sim.trunk_position
         self.pitch[n] = pitch
 
