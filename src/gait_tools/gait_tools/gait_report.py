@@ -1,7 +1,7 @@
 """gait_report: figures, summary.json and index.html of a recorded walk.
 
     gait_report BAG [--out DIR] [--terrain KIND] [--slope-deg D] [--transition-m X]
-                [--preset NAME]
+                [--preset NAME] [--salvage]
 
 BAG is a rosbag2 of the walking graph (scripts/walk records one; so does `ros2 bag record`
 of the same topics on a robot running these nodes). summary.json has the keys and
@@ -12,10 +12,18 @@ the terrain options name the segments of slope_down_up and set the ground drawn 
 stick diagram (an uneven ground is drawn flat: its height field is not recorded). The figures
 follow the thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
 phase portraits (5.16), body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
+
+--salvage reads a bag whose recording did not finish (an MCAP file without metadata.yaml, or
+with a truncated tail: a crashed recorder) as far as it can be read (gait_tools.bag).
+
+Exit status: 0 with the report written; 2 for a bad option or value, and for a bag that cannot
+be read (one line `gait_report: cannot read BAG: ...`: missing, not a rosbag2, truncated or
+corrupt; a truncated MCAP names --salvage) or that lacks a walking topic or any joint state
+(`gait_report: error: ...`); 1 when the report cannot be written (`gait_report: cannot write
+...`).
 """
 from __future__ import annotations
 
-import argparse
 import html
 import json
 import sys
@@ -29,10 +37,13 @@ import numpy as np  # noqa: E402
 
 from biped_sim.gait_monitor import GaitMonitor  # noqa: E402
 from biped_sim.model import JOINT_NAMES  # noqa: E402
-from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec  # noqa: E402
+from biped_sim.terrain import (MAX_SLOPE_DEG, MAX_TRANSITION_M, MIN_TRANSITION_M,  # noqa: E402
+                               TERRAIN_KINDS, TerrainSpec)
 from cpg_generator.params import CPG_JOINT_NAMES  # noqa: E402
+from node_support.cli import ArgumentParser, number  # noqa: E402
 
 from gait_tools import metrics  # noqa: E402
+from gait_tools.bag import BagReadError  # noqa: E402
 from gait_tools.harness import segment_boundaries  # noqa: E402
 from gait_tools.series import WalkSeries, read_walk  # noqa: E402
 
@@ -63,6 +74,11 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
     t = t[keep]
     if t.size == 0:
         raise ValueError('the bag holds no joint state')
+    for what, stamps in (('/ground_truth/odom message', s.odom_t),
+                         ('/cpg/joint_targets message', s.targets_t),
+                         ('pair of foot wrenches (left and right of one stamp)', s.wrench_t)):
+        if stamps.size == 0:
+            raise ValueError(f'the bag holds no {what}')
     trunk_x = _at(s.odom_t, s.trunk_position[:, 0], t)
     hip_target = _at(s.targets_t, s.targets[:, 0], t)
     lf, rf = _at(s.wrench_t, s.left_force_z, t), _at(s.wrench_t, s.right_force_z, t)
@@ -179,10 +195,21 @@ def fig_frequency(a, path):
     ax.set_ylabel('CPG frequency [Hz]')
     ax.set_title('left hip oscillator', fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:  # nothing to label in a run without two periods
+        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def stick_frames(t: np.ndarray, span_s: float, every_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the stick figures (the first sample of each `every_s` within the first `span_s`)
+    and their alpha, from 0.2 (first) to 1.0 (last), clipped: 0.2 + 0.8 n / (N - 1) rounds
+    above 1 for N = 4, 7, 13, 25, which matplotlib refuses as a colour."""
+    picks = np.flatnonzero(np.diff(np.floor(t / every_s), prepend=-1) > 0)
+    picks = picks[t[picks] <= t[0] + span_s]
+    shades = np.clip(0.2 + 0.8 * np.arange(len(picks)) / max(1, len(picks) - 1), 0.0, 1.0)
+    return picks, shades
 
 
 def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
@@ -194,16 +221,13 @@ def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
     model, data = sim.model, mujoco.MjData(sim.model)
     chain = ['trunk', '{s}_thigh', '{s}_shank', '{s}_foot']
     fig, ax = plt.subplots(figsize=(11, 3.5))
-    t = a['t']
-    picks = np.flatnonzero(np.diff(np.floor(t / every_s), prepend=-1) > 0)
-    picks = picks[t[picks] <= t[0] + span_s]
-    for n, k in enumerate(picks):
+    picks, shades = stick_frames(a['t'], span_s, every_s)
+    for k, shade in zip(picks, shades):
         data.qpos[0:3] = a['trunk_position'][k]
         x, y, z, w = a['trunk_orientation'][k]
         data.qpos[3:7] = (w, x, y, z)
         data.qpos[7:7 + len(JOINT_NAMES)] = a['position'][k]
         mujoco.mj_kinematics(model, data)
-        shade = 0.2 + 0.8 * n / max(1, len(picks) - 1)
         top = data.xpos[model.body('trunk').id] + data.xmat[model.body('trunk').id].reshape(
             3, 3) @ np.array([0, 0, 0.06])
         ax.plot([data.xpos[model.body('trunk').id][0], top[0]],
@@ -240,9 +264,20 @@ FIGURES = [
 ]
 
 
-def write_report(bag: Path, out: Path, terrain: TerrainSpec, preset: str | None) -> dict:
-    """Write the figures, summary.json and index.html into `out`; returns the summary."""
-    s = read_walk(bag)
+def write_report(bag: Path, out: Path, terrain: TerrainSpec, preset: str | None,
+                 salvage: bool = False) -> dict:
+    """Write the figures, summary.json and index.html into `out`; returns the summary.
+
+    Raises gait_tools.bag.BagReadError (a ValueError) for a bag that cannot be read,
+    ValueError for one without the walking topics or joint states, OSError when `out` cannot
+    be written.
+    """
+    return write_series_report(read_walk(bag, salvage=salvage), bag, out, terrain, preset)
+
+
+def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpec,
+                        preset: str | None) -> dict:
+    """write_report for a WalkSeries read already (`bag` is only named on the page)."""
     summary, a = summarize(s, terrain)
     out.mkdir(parents=True, exist_ok=True)
     t_end = float(a['t'][-1])
@@ -261,35 +296,56 @@ def write_report(bag: Path, out: Path, terrain: TerrainSpec, preset: str | None)
     verdict = (f"fell at {summary['fall_time_s']:.2f} s" if summary['fell']
                else f"walked {summary['distance_m']:.2f} m in {summary['sim_time_s']:.1f} s "
                'without falling')
+    salvaged = ''.join(f'<p>Salvaged: {html.escape(note)}</p>' for note in s.salvage_notes)
     (out / 'index.html').write_text(f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>Gait report</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}
 img{{max-width:100%}}th{{text-align:left;padding-right:1em}}</style></head>
 <body><h1>Gait report</h1>
 <p>Bag <code>{html.escape(str(bag))}</code>; preset {html.escape(preset or 'unknown')};
-terrain {html.escape(str(terrain))}. The robot {verdict}.</p>
+terrain {html.escape(str(terrain))}. The robot {verdict}.</p>{salvaged}
 <table>{rows}</table>{figures}</body></html>
 """)
     return summary
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog='gait_report', description=__doc__.split('\n')[0])
-    parser.add_argument('bag', type=Path)
+    parser = ArgumentParser(prog='gait_report', description=__doc__.split('\n')[0])
+    parser.add_argument('bag', type=Path, help='the bag: a rosbag2 folder or an .mcap file')
     parser.add_argument('--out', type=Path, default=None,
                         help='output folder (default: report/ next to the bag)')
     parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level')
-    parser.add_argument('--slope-deg', type=float, default=0.0)
-    parser.add_argument('--transition-m', type=float, default=1.0)
+    parser.add_argument('--slope-deg', type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, 'deg'),
+                        default=0.0)
+    parser.add_argument('--transition-m', type=number(MIN_TRANSITION_M, MAX_TRANSITION_M, 'm'),
+                        default=1.0)
     parser.add_argument('--preset', default=None, help='the preset the run used (for the page)')
+    parser.add_argument('--salvage', action='store_true',
+                        help='read what can be read of a truncated MCAP (a crashed recording)')
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     out = args.out or args.bag.parent / 'report'
+    terrain = TerrainSpec(kind=args.terrain, slope_deg=args.slope_deg,
+                          transition_m=args.transition_m)
     try:
-        terrain = TerrainSpec(kind=args.terrain, slope_deg=args.slope_deg,
-                              transition_m=args.transition_m)
-        summary = write_report(args.bag, out, terrain, args.preset)
-    except (ValueError, FileNotFoundError) as exc:
+        s = read_walk(args.bag, salvage=args.salvage)
+    except BagReadError as exc:
+        print(f'gait_report: {exc}', file=sys.stderr)
+        return 2
+    except ValueError as exc:
         print(f'gait_report: error: {exc}', file=sys.stderr)
+        return 2
+    except OSError as exc:  # the cpg_msgs definitions are missing: not a bad input
+        print(f'gait_report: error: {exc}', file=sys.stderr)
+        return 1
+    for note in s.salvage_notes:
+        print(f'gait_report: salvaged: {note}', file=sys.stderr)
+    try:
+        summary = write_series_report(s, args.bag, out, terrain, args.preset)
+    except ValueError as exc:
+        print(f'gait_report: error: {args.bag}: {exc}', file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f'gait_report: cannot write {out}: {exc.strerror or exc}', file=sys.stderr)
         return 1
     print(json.dumps(summary))
     print(f'gait_report: wrote {out}/index.html', file=sys.stderr)

@@ -14,8 +14,8 @@ import numpy as np
 from biped_sim.model import JOINT_NAMES
 from cpg_generator.params import CPG_JOINT_NAMES
 
-from gait_tools.bag import make_typestore
-from rosbags.rosbag2 import Reader
+from gait_tools.bag import (BagReadError, McapSalvage, bag_summary, deserialize, make_typestore,
+                            read_raw)
 
 TOPICS = ('/joint_states', '/cpg/state', '/cpg/joint_targets', '/ground_truth/odom',
           '/left_foot/wrench', '/right_foot/wrench', '/gait/status')
@@ -49,19 +49,38 @@ class WalkSeries:
     status_t: np.ndarray
     fallen: np.ndarray          # (n,) bool
     fall_reason: list
+    salvage_notes: list = dataclasses.field(default_factory=list)
+    """With read_walk(salvage=True): where each MCAP file ended early (empty: read whole)."""
 
 
-def read_walk(path: str | Path) -> WalkSeries:
-    """Read the walking topics of the bag at `path` (a rosbag2 folder)."""
+def _check_topics(path, topics) -> None:
+    missing = sorted(set(TOPICS) - set(topics))
+    if missing:
+        raise ValueError(f'{path} lacks the topics {missing}')
+
+
+def read_walk(path: str | Path, salvage: bool = False) -> WalkSeries:
+    """Read the walking topics of the bag at `path` (a rosbag2 folder or an .mcap file).
+
+    Raises gait_tools.bag.BagReadError when the bag cannot be read, ValueError when it lacks
+    a walking topic. With `salvage`, reads what gait_tools.bag.McapSalvage recovers of a
+    truncated MCAP (its notes in `salvage_notes`).
+    """
     store = make_typestore()
     data = {topic: [] for topic in TOPICS}
-    with Reader(Path(path)) as reader:
-        conns = [c for c in reader.connections if c.topic in data]
-        missing = sorted(set(TOPICS) - {c.topic for c in conns})
-        if missing:
-            raise ValueError(f'{path} lacks the topics {missing}')
-        for conn, timestamp, raw in reader.messages(connections=conns):
-            data[conn.topic].append((timestamp, store.deserialize_cdr(raw, conn.msgtype)))
+    if not salvage:
+        _check_topics(path, bag_summary(path)['topics'])
+    salvaged = McapSalvage(path) if salvage else False
+    for topic, msgtype, timestamp, raw in read_raw(path, TOPICS, salvaged):
+        data[topic].append((timestamp, deserialize(store, raw, msgtype, path, topic,
+                                                   timestamp)))
+    if salvaged:
+        if not any(data.values()):
+            raise BagReadError(path, 'nothing to salvage: ' + (
+                '; '.join(salvaged.notes) or 'its MCAP files hold no message'))
+        _check_topics(path, salvaged.topics)
+        for messages in data.values():  # file order to time order, as rosbags reads
+            messages.sort(key=lambda item: item[0])
 
     def by_name(msgs, field, names):
         out = np.zeros((len(msgs), len(names)))
@@ -113,4 +132,5 @@ def read_walk(path: str | Path) -> WalkSeries:
         status_t=np.array([_stamp(m) for _, m in st]) / 1e9,
         fallen=np.array([m.fallen for _, m in st], dtype=bool),
         fall_reason=[m.fall_reason for _, m in st],
+        salvage_notes=list(salvaged.notes) if salvaged else [],
     )

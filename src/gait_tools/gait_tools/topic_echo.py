@@ -4,22 +4,32 @@
 
 Works with any message type the workspace has (cpg_msgs included): the type is taken from
 the graph once a publisher appears, or from --type. Documents are separated by '---', as
-`ros2 topic echo` does. Exits 1 if nothing arrives within --timeout seconds.
+`ros2 topic echo` does.
+
+Exit status: 0; 1 if no publisher appears or nothing arrives within --timeout seconds, or the
+publisher's type is not in this workspace; 2 for a bad option: an invalid topic name (rclpy's
+validation, refused before waiting), a --type that is not a message type of this workspace,
+a bad --count or --timeout (one line `topic_echo: error: ...`).
 """
 from __future__ import annotations
 
-import argparse
 import array
+import importlib
+import math
 import sys
 import time
 
 import yaml
 
 import rclpy
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.executors import ExternalShutdownException
+from rclpy.expand_topic_name import expand_topic_name
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.validate_full_topic_name import validate_full_topic_name
+from rclpy.validate_topic_name import validate_topic_name
 
-from gait_tools.recorder_node import message_class
+from node_support.cli import ArgumentParser, number
 
 
 def message_to_plain(msg):
@@ -36,19 +46,60 @@ def message_to_plain(msg):
     return msg
 
 
+def topic_name(topic: str) -> str:
+    """The fully qualified name of `topic`, or ValueError with rclpy's reason it is invalid."""
+    try:
+        validate_topic_name(topic)
+        full = expand_topic_name(topic, 'topic_echo', '/')
+        validate_full_topic_name(full)
+        return full
+    except InvalidTopicNameException as exc:  # its text spans three lines: keep the first
+        reason = str(exc).splitlines()[0].removeprefix('Invalid topic name: ').rstrip(':')
+    except ValueError as exc:  # expand_topic_name's: "... is invalid: REASON, at FILE:LINE"
+        reason = str(exc).split(' is invalid: ', 1)[-1].rsplit(', at ', 1)[0]
+    raise ValueError(f'{topic!r} is not a valid topic name: {reason}')
+
+
+def message_type(msgtype: str):
+    """The class of message type `msgtype` (PKG/msg/Name), or ValueError saying why not."""
+    parts = msgtype.split('/')
+    if len(parts) != 3 or parts[1] != 'msg' or not all(p.isidentifier() for p in parts):
+        raise ValueError(f'{msgtype!r} is not a message type name (PKG/msg/Name, e.g. '
+                         'cpg_msgs/msg/CpgState)')
+    package, _, name = parts
+    try:
+        module = importlib.import_module(f'{package}.msg')
+    except ImportError:
+        raise ValueError(f'{msgtype}: this workspace has no message package {package!r}') \
+            from None
+    cls = getattr(module, name, None)
+    if not hasattr(cls, 'get_fields_and_field_types'):
+        raise ValueError(f'{msgtype}: package {package} has no message {name!r}')
+    return cls
+
+
 def parse_args(argv):
-    parser = argparse.ArgumentParser(prog='topic_echo', description=__doc__.split('\n')[0])
+    parser = ArgumentParser(prog='topic_echo', description=__doc__.split('\n')[0])
     parser.add_argument('topic')
     parser.add_argument('--once', action='store_true', help='print one message and exit')
     parser.add_argument('--count', type=int, default=0, help='exit after N messages')
-    parser.add_argument('--timeout', type=float, default=10.0,
+    parser.add_argument('--timeout', type=number(0.0, math.inf, 's', low_open=True),
+                        default=10.0,
                         help='seconds to wait for the topic and for each message')
     parser.add_argument('--type', default='', help='message type, e.g. cpg_msgs/msg/CpgState')
     args = parser.parse_args(argv)
     if args.count < 0:
-        parser.error(f'--count {args.count}: must be >= 0')
-    if args.timeout <= 0:
-        parser.error(f'--timeout {args.timeout}: must be > 0 s')
+        parser.error(f'argument --count: {args.count} is out of range; allowed: >= 0')
+    try:
+        args.topic = topic_name(args.topic)
+    except ValueError as exc:
+        parser.error(f'argument topic: {exc}')
+    args.message_class = None
+    if args.type:
+        try:
+            args.message_class = message_type(args.type)
+        except ValueError as exc:
+            parser.error(f'argument --type: {exc}')
     if args.once:
         args.count = 1
     return args
@@ -71,11 +122,18 @@ def main(argv=None) -> int:
     node = rclpy.create_node('topic_echo')
     printed = 0
     try:
-        msgtype = args.type or wait_for_type(node, args.topic, args.timeout)
-        if msgtype is None:
-            print(f'topic_echo: no publisher of {args.topic} within {args.timeout} s',
-                  file=sys.stderr)
-            return 1
+        msg_class = args.message_class
+        if msg_class is None:
+            msgtype = wait_for_type(node, args.topic, args.timeout)
+            if msgtype is None:
+                print(f'topic_echo: no publisher of {args.topic} within {args.timeout} s',
+                      file=sys.stderr)
+                return 1
+            try:
+                msg_class = message_type(msgtype)
+            except ValueError as exc:
+                print(f'topic_echo: error: {args.topic} has type {exc}', file=sys.stderr)
+                return 1
         # Best effort matches reliable and best-effort publishers alike.
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 
@@ -89,7 +147,7 @@ def main(argv=None) -> int:
             sys.stdout.flush()
             printed += 1
 
-        node.create_subscription(message_class(msgtype), args.topic, on_message, qos)
+        node.create_subscription(msg_class, args.topic, on_message, qos)
         last = time.monotonic()
         while rclpy.ok() and not (args.count and printed >= args.count):
             before = printed

@@ -1,0 +1,383 @@
+"""Bad options, values and files given to gait_eval, gait_report and bag_info (issue 20): one
+line on stderr naming the flag or file and the problem, exit status 2, no traceback; a
+truncated MCAP is salvaged; the report of a very short run is written whole."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rosbags.typesys.store import Nodetype
+
+from biped_sim.model import JOINT_NAMES
+from biped_sim.terrain import TerrainSpec
+from cpg_generator.params import CPG_JOINT_NAMES
+from gait_tools.bag import GRAPH_TOPICS, BagReadError, BagWriter, bag_summary, make_typestore
+from gait_tools.gait_report import FIGURES, stick_frames, write_series_report
+from gait_tools.harness import ClosedLoop, load_preset
+from gait_tools.series import TOPICS, WalkSeries, read_walk
+
+
+def run(module, *args, cwd=None, timeout=120):
+    return subprocess.run([sys.executable, '-m', module, *map(str, args)], capture_output=True,
+                          text=True, timeout=timeout, cwd=cwd)
+
+
+def assert_one_line(proc, status, *fragments):
+    """Exit `status`, no traceback, stderr exactly one line holding every fragment."""
+    assert 'Traceback' not in proc.stderr, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]
+    assert proc.returncode == status, proc.stderr
+    return lines[0]
+
+
+# ------------------------------------------------------------------------- bad preset files
+@pytest.fixture
+def bad_files(tmp_path):
+    files = {
+        'malformed.yaml': 'cpg_node:\n  ros__parameters: {tonic_input: [1,\n',
+        'notes.txt': 'just some notes, not parameters\n',
+        'empty.yaml': '',
+    }
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    (tmp_path / 'image.png').write_bytes(b'\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe')
+    (tmp_path / 'folder').mkdir()
+    return tmp_path
+
+
+FILE_PROBLEMS = [
+    ('malformed.yaml', 'not valid YAML'),
+    ('notes.txt', 'not a ROS 2 params file'),
+    ('empty.yaml', 'empty file'),
+    ('image.png', 'not a text file'),
+    ('folder', 'is a folder'),
+    ('missing.yaml', 'no such file'),
+]
+
+
+@pytest.mark.parametrize('name, problem', FILE_PROBLEMS)
+def test_gait_eval_params_names_a_bad_file_and_its_problem(bad_files, name, problem):
+    proc = run('gait_tools.gait_eval', '--params', bad_files / name, '--duration', '0.01')
+    assert_one_line(proc, 2, 'gait_eval: error:', str(bad_files / name), problem)
+
+
+@pytest.mark.parametrize('name, problem', [('notes.txt', 'not a ROS 2 params file'),
+                                           ('folder', 'is a folder')])
+def test_gait_eval_preset_reports_an_existing_path_as_a_file(bad_files, name, problem):
+    proc = run('gait_tools.gait_eval', '--preset', name, '--duration', '0.01', cwd=bad_files)
+    line = assert_one_line(proc, 2, name, problem)
+    assert 'no CPG preset named' not in line
+
+
+@pytest.mark.parametrize('name, problem', FILE_PROBLEMS)
+def test_load_preset_raises_value_error_naming_the_file(bad_files, name, problem):
+    with pytest.raises(ValueError) as error:
+        load_preset(str(bad_files / name))
+    assert str(bad_files / name) in str(error.value) and problem in str(error.value)
+    assert '\n' not in str(error.value)
+
+
+@pytest.mark.parametrize('value', ['.nan', '[1, 2]', 'high'])
+def test_a_bad_value_in_a_preset_file_names_the_file_and_the_parameter(tmp_path, value):
+    path = tmp_path / 'preset.yaml'
+    path.write_text(f'cpg_node:\n  ros__parameters:\n    stance_force_threshold: {value}\n')
+    with pytest.raises(ValueError, match='stance_force_threshold') as error:
+        ClosedLoop(load_preset(str(path)), TerrainSpec())
+    assert str(path) in str(error.value) and '[0.0, 1000.0]' in str(error.value)
+    proc = run('gait_tools.gait_eval', '--params', path, '--duration', '0.01')
+    assert_one_line(proc, 2, str(path), 'stance_force_threshold', 'allowed')
+
+
+@pytest.mark.filterwarnings('ignore::cpg_generator.conditions.OscillationConditionWarning')
+@pytest.mark.parametrize('preset, fragment', [
+    ({'biped_sim_node': {'torque_limits': {'x': 1.0}}}, 'biped_sim_node'),
+    ({'biped_sim_node': {'initial_pose': {'x': 1.0}}}, 'biped_sim_node'),
+    ({'cpg_node': 5}, 'cpg_node'),
+    ({'posture_controller_node': None}, 'posture_controller_node'),
+    ([1, 2], 'preset'),
+])
+def test_closed_loop_raises_only_value_error(preset, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        ClosedLoop(preset, TerrainSpec())
+
+
+# ------------------------------------------------------------------- gait_eval's numbers
+def test_gait_eval_refuses_a_push_after_the_end():
+    proc = run('gait_tools.gait_eval', '--duration', '3', '--push-time', '5',
+               '--push-impulse', '1')
+    assert_one_line(proc, 2, '--push-time', '5', '--duration', '3')
+
+
+@pytest.mark.parametrize('flag, value', [
+    ('--duration', 'nan'), ('--duration', 'inf'), ('--duration', '0'), ('--duration', '1e9'),
+    ('--slope-deg', 'nan'), ('--slope-deg', '45'), ('--roughness', '-1'),
+    ('--roughness', 'inf'), ('--transition-m', 'nan'), ('--transition-m', '0'),
+    ('--push-impulse', 'nan'), ('--push-time', '-inf'),
+    ('--control-period', '0.02'), ('--control-period', '0'), ('--latency-ms', '-1'),
+    ('--latency-ms', '100'), ('--jitter-ms', 'nan'), ('--mass-scale', '0.1'),
+    ('--ground-stiffness', '5'), ('--ground-damping', '-3'), ('--friction', '0'),
+    ('--imu-noise', '1'),
+])
+def test_gait_eval_numbers_out_of_range_name_the_flag_and_the_range(flag, value):
+    # the flag comes last: it overrides the short, valid run before it
+    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--push-time', '0.01',
+               '--push-impulse', '1', f'{flag}={value}')
+    assert_one_line(proc, 2, 'gait_eval: error:', flag, value, 'allowed')
+
+
+def test_gait_eval_refuses_a_control_period_off_the_physics_step():
+    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--control-period', '0.0012')
+    assert_one_line(proc, 2, '--control-period', '0.0012', 'multiple of the 0.0005 s')
+
+
+def test_gait_eval_echoes_the_timing_and_model_it_ran_with():
+    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--json', '--control-period',
+               '0.002', '--latency-ms', '3', '--jitter-ms', '1', '--mass-scale', '0.9',
+               '--ground-stiffness', '80000', '--ground-damping', '50', '--friction', '0.6',
+               '--imu-noise', '0.01')
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout)
+    assert {k: result[k] for k in ('control_period_s', 'latency_ms', 'jitter_ms', 'mass_scale',
+                                   'ground_stiffness', 'ground_damping', 'friction',
+                                   'imu_noise_rad')} == {
+        'control_period_s': 0.002, 'latency_ms': 3.0, 'jitter_ms': 1.0, 'mass_scale': 0.9,
+        'ground_stiffness': 80000.0, 'ground_damping': 50.0, 'friction': 0.6,
+        'imu_noise_rad': 0.01}
+
+
+# ---------------------------------------------------------------------- bags: read errors
+def message(store, msgtype, **values):
+    """A message of `msgtype` with every field zero or empty, then `values`."""
+    fields = dict(store.fielddefs[msgtype][1])
+    kwargs = {name: _zero(store, *fields[name]) for name in fields}
+    kwargs.update(values)
+    return store.types[msgtype](**kwargs)
+
+
+def _zero(store, kind, desc):
+    if kind == Nodetype.NAME:
+        return message(store, desc)
+    if kind == Nodetype.BASE:
+        return {'string': '', 'bool': False, 'float64': 0.0, 'float32': 0.0}.get(desc[0], 0)
+    (inner_kind, inner), count = desc
+    count = count if kind == Nodetype.ARRAY else 0
+    if inner_kind == Nodetype.BASE and inner[0] != 'string':
+        return np.zeros(count, dtype=inner[0])
+    return [_zero(store, inner_kind, inner) for _ in range(count)]
+
+
+def write_walk_bag(path, ticks, dt=0.001):
+    """A bag of the walking topics (a robot standing still, sliding 0.1 m/s), ticks of `dt`:
+    about 2 kB a tick, so a 1 MiB chunk of the writer holds about 0.5 s."""
+    store = make_typestore()
+    writer = BagWriter(path, {t: GRAPH_TOPICS[t] for t in TOPICS}, store)
+    for k in range(ticks):
+        ns = int(round(k * dt * 1e9))
+        header = message(store, 'std_msgs/msg/Header', stamp=message(
+            store, 'builtin_interfaces/msg/Time', sec=ns // 10**9, nanosec=ns % 10**9))
+        point = message(store, 'geometry_msgs/msg/Point', x=1e-4 * k, z=0.3)
+        pose = message(store, 'geometry_msgs/msg/Pose', position=point, orientation=message(
+            store, 'geometry_msgs/msg/Quaternion', w=1.0))
+        wrench = message(store, 'geometry_msgs/msg/WrenchStamped', header=header,
+                         wrench=message(store, 'geometry_msgs/msg/Wrench', force=message(
+                             store, 'geometry_msgs/msg/Vector3', z=13.0)))
+        messages = {
+            '/joint_states': message(store, 'sensor_msgs/msg/JointState', header=header,
+                                     name=list(JOINT_NAMES), position=np.zeros(10),
+                                     velocity=np.zeros(10), effort=np.zeros(10)),
+            '/cpg/joint_targets': message(store, 'sensor_msgs/msg/JointState', header=header,
+                                          name=list(CPG_JOINT_NAMES),
+                                          position=np.full(4, 0.1)),
+            '/cpg/state': message(store, 'cpg_msgs/msg/CpgState', header=header,
+                                  oscillator_names=list(CPG_JOINT_NAMES),
+                                  y_extensor=np.zeros(4), y_flexor=np.zeros(4)),
+            '/ground_truth/odom': message(store, 'nav_msgs/msg/Odometry', header=header,
+                                          pose=message(store,
+                                                       'geometry_msgs/msg/PoseWithCovariance',
+                                                       pose=pose)),
+            '/left_foot/wrench': wrench,
+            '/right_foot/wrench': wrench,
+            '/gait/status': message(store, 'cpg_msgs/msg/GaitStatus', header=header),
+        }
+        for topic, msg in messages.items():
+            writer.write(topic, ns, store.serialize_cdr(msg, GRAPH_TOPICS[topic]))
+    writer.close()
+    return Path(path)
+
+
+def truncate(path, fraction):
+    """Cut the bag's MCAP file to `fraction` of its size, as a killed recorder leaves it."""
+    mcap = next(Path(path).glob('*.mcap'))
+    os.truncate(mcap, int(mcap.stat().st_size * fraction))
+    return mcap
+
+
+@pytest.fixture(scope='module')
+def walk_bag(tmp_path_factory):
+    """A finalised 3 s walk bag (about 6 chunks)."""
+    return write_walk_bag(tmp_path_factory.mktemp('walk') / 'bag', 3000)
+
+
+@pytest.fixture
+def cut_bag(walk_bag, tmp_path):
+    """A copy of walk_bag cut to 70 %: no summary, no footer, its last chunk half written."""
+    copy = tmp_path / 'cut'
+    copy.mkdir()
+    for file in walk_bag.iterdir():
+        (copy / file.name).write_bytes(file.read_bytes())
+    truncate(copy, 0.7)
+    return copy
+
+
+def broken_bags(root, walk_bag):
+    """{name: (path, hint expected)} of bags that cannot be read as they are."""
+    def copy(name):
+        target = root / name
+        target.mkdir()
+        for file in walk_bag.iterdir():
+            (target / file.name).write_bytes(file.read_bytes())
+        return target
+
+    cut = copy('cut')
+    truncate(cut, 0.7)
+    unfinished = copy('unfinished')
+    (unfinished / 'metadata.yaml').unlink()
+    corrupt_meta = copy('corrupt_meta')
+    (corrupt_meta / 'metadata.yaml').write_text('rosbag2_bagfile_information: [1,\n')
+    empty = copy('empty_mcap')
+    truncate(empty, 0.0)
+    (root / 'not_a_bag').mkdir()
+    (root / 'notes.txt').write_text('hello\n')
+    return {'missing': (root / 'missing', 'no such file'),
+            'cut': (cut, '--salvage'), 'unfinished': (unfinished, '--salvage'),
+            'corrupt_meta': (corrupt_meta, '--salvage'), 'empty_mcap': (empty, '--salvage'),
+            'not_a_bag': (root / 'not_a_bag', 'not a rosbag2 folder'),
+            'notes.txt': (root / 'notes.txt', 'notes.txt')}
+
+
+BROKEN = ['missing', 'cut', 'unfinished', 'corrupt_meta', 'empty_mcap', 'not_a_bag',
+          'notes.txt']
+
+
+@pytest.mark.parametrize('name', BROKEN)
+def test_bag_info_cannot_read_names_the_bag_in_one_line(walk_bag, tmp_path, name):
+    path, hint = broken_bags(tmp_path, walk_bag)[name]
+    proc = run('gait_tools.bag_info', path)
+    assert_one_line(proc, 2, f'bag_info: cannot read {path}: ', hint)
+    with pytest.raises(BagReadError, match=f'cannot read {path}'):
+        bag_summary(path)
+
+
+@pytest.mark.parametrize('name', BROKEN)
+def test_gait_report_cannot_read_names_the_bag_in_one_line(walk_bag, tmp_path, name):
+    path, hint = broken_bags(tmp_path, walk_bag)[name]
+    proc = run('gait_tools.gait_report', path, '--out', tmp_path / 'report')
+    assert_one_line(proc, 2, f'gait_report: cannot read {path}: ', hint)
+    assert not (tmp_path / 'report').exists()
+
+
+def test_gait_report_refuses_a_bag_without_the_walking_topics(tmp_path):
+    store = make_typestore()
+    writer = BagWriter(tmp_path / 'bag', {'/clock': 'rosgraph_msgs/msg/Clock'}, store)
+    writer.close()
+    proc = run('gait_tools.gait_report', tmp_path / 'bag')
+    assert_one_line(proc, 2, 'gait_report: error:', 'lacks the topics', '/joint_states')
+
+
+# -------------------------------------------------------------------------------- salvage
+def test_salvaging_a_finalised_bag_reads_the_same_as_rosbags(walk_bag):
+    whole = bag_summary(walk_bag)
+    salvaged = bag_summary(walk_bag, salvage=True)
+    assert salvaged.pop('salvage') == []
+    assert salvaged == whole
+
+
+def test_bag_info_salvages_a_truncated_bag(cut_bag):
+    proc = run('gait_tools.bag_info', cut_bag, '--salvage', '--json')
+    assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
+    summary = json.loads(proc.stdout)
+    counts = [info['count'] for info in summary['topics'].values()]
+    # the whole chunks (a chunk may end between two topics of a tick), not the cut one
+    assert max(counts) - min(counts) <= 1 and 500 < min(counts) < 3000
+    assert set(summary['topics']) == set(TOPICS)
+    assert len(summary['salvage']) == 1 and 'truncated' in summary['salvage'][0]
+    text = run('gait_tools.bag_info', cut_bag, '--salvage')
+    assert text.returncode == 0 and 'Salvaged:' in text.stdout
+
+
+def test_gait_report_salvages_a_recording_that_did_not_finish(cut_bag, tmp_path):
+    (cut_bag / 'metadata.yaml').unlink()   # the recorder never finalised it
+    out = tmp_path / 'report'
+    proc = run('gait_tools.gait_report', cut_bag, '--out', out, '--salvage')
+    assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
+    assert 'gait_report: salvaged:' in proc.stderr
+    summary = json.loads((out / 'summary.json').read_text())
+    assert 0.5 < summary['sim_time_s'] < 2.999
+    assert all((out / name).stat().st_size > 0 for name, _ in FIGURES)
+    assert 'Salvaged:' in (out / 'index.html').read_text()
+    series = read_walk(cut_bag, salvage=True)
+    assert np.all(np.diff(series.joints_t) > 0) and series.salvage_notes
+
+
+def test_salvage_of_a_bag_cut_inside_its_first_chunk_says_nothing_is_left(walk_bag, tmp_path):
+    (tmp_path / 'bag').mkdir()
+    mcap = tmp_path / 'bag' / 'bag.mcap'
+    mcap.write_bytes(next(walk_bag.glob('*.mcap')).read_bytes()[:100_000])
+    proc = run('gait_tools.gait_report', tmp_path / 'bag', '--salvage')
+    assert_one_line(proc, 2, f'cannot read {tmp_path / "bag"}: nothing to salvage')
+
+
+# ----------------------------------------------------------------- reports of short runs
+def short_series(ticks, dt=0.001):
+    """A WalkSeries of `ticks` control periods: standing, sliding forward 0.01 m/s."""
+    t = np.arange(ticks) * dt
+    trunk = np.zeros((ticks, 3))
+    trunk[:, 0], trunk[:, 2] = 0.01 * t, 0.3
+    quaternion = np.zeros((ticks, 4))
+    quaternion[:, 3] = 1.0
+    targets = np.zeros((ticks, 4))
+    targets[:, 0] = 0.3 * np.sin(2 * np.pi * 2.0 * t)
+    return WalkSeries(
+        joints_t=t, joints_wall=0.1 * t, position=np.zeros((ticks, 10)),
+        velocity=np.zeros((ticks, 10)), effort=np.zeros((ticks, 10)), targets_t=t,
+        targets=targets, cpg_t=t, cpg_y_extensor=np.zeros((ticks, 4)),
+        cpg_y_flexor=np.zeros((ticks, 4)), cpg_frequency=np.zeros(ticks), odom_t=t,
+        trunk_position=trunk, trunk_orientation=quaternion, wrench_t=t,
+        left_force_z=np.full(ticks, 13.0), right_force_z=np.full(ticks, 13.0), status_t=t,
+        fallen=np.zeros(ticks, dtype=bool), fall_reason=[''] * ticks)
+
+
+def test_stick_shades_are_valid_colours_for_any_number_of_frames():
+    for seconds in np.arange(0.0, 2.6, 0.01):
+        picks, shades = stick_frames(np.arange(0.0, seconds + 1e-9, 0.001), 2.5, 0.08)
+        assert len(picks) == len(shades) >= 1
+        assert np.all((shades >= 0.0) & (shades <= 1.0))
+        assert shades[-1] == pytest.approx(1.0 if len(shades) > 1 else 0.2)
+
+
+# 1 to 3 ticks; 0.1 s; 4, 7, 13 and 25 stick frames (where 0.2 + 0.8 n / (N - 1) rounded above
+# 1.0 and matplotlib refused the colour); 3 s.
+@pytest.mark.parametrize('ticks, frames', [(1, 1), (2, 1), (3, 1), (101, 2), (251, 4),
+                                           (501, 7), (1001, 13), (1951, 25), (3001, 32)])
+def test_the_report_of_a_short_run_is_written_whole(tmp_path, ticks, frames):
+    series = short_series(ticks)
+    assert len(stick_frames(series.joints_t, 2.5, 0.08)[0]) == frames
+    summary = write_series_report(series, Path('bag'), tmp_path, TerrainSpec(), 'default')
+    assert summary['sim_time_s'] == pytest.approx((ticks - 1) * 0.001)
+    assert json.loads((tmp_path / 'summary.json').read_text()) == summary
+    assert 'Gait report' in (tmp_path / 'index.html').read_text()
+    for name, _ in FIGURES:
+        assert (tmp_path / name).stat().st_size > 0, name
+
+
+def test_gait_report_of_a_quarter_second_bag_exits_0(tmp_path):
+    bag = write_walk_bag(tmp_path / 'bag', 251)   # 4 stick frames
+    proc = run('gait_tools.gait_report', bag)
+    assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
+    assert (tmp_path / 'report' / 'stick_diagram.png').stat().st_size > 0
