@@ -91,3 +91,35 @@ def test_ready_appears_only_once_its_writers_have_matched_the_readers(spawn, ros
     ros_node.create_subscription(CpgState, '/cpg/state', lambda m: None, QoSProfile(depth=10))
     assert spin_until(ros_node, lambda: ros_node.count_publishers('/cpg_node/ready') > 0, 30)
     assert proc.poll() is None
+
+
+
+def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
+    # A realtime node slower than its inputs must not work through a backlog: its inputs
+    # keep the newest message only (node_support.qos), so a burst of 1000 states published
+    # faster than the node can answer them (publishing takes ~30 us, an answer ~0.5 ms) gets a
+    # fraction of the answers, the last one for the newest state. With sync mode's depth of
+    # 100 the same burst gets at least 100 answers.
+    spawn(NODE + ['--ros-args', '-p', 'mode:=realtime'])
+    driver = Driver(ros_node)
+    for _ in range(50):   # the wrenches first; realtime pairs a joint state with the newest
+        driver.tick(0)
+        if spin_until(ros_node, lambda: len(driver.targets) >= 1, timeout=0.2):
+            break
+    assert driver.targets, 'no answer to a whole tick'
+    driver.targets.clear()
+    burst = 1000
+    for k in range(1, burst + 1):
+        js = JointState(name=JOINTS, position=[0.1, 0.2, -0.1, 0.2], velocity=[0.0] * 4)
+        js.header.stamp.sec, js.header.stamp.nanosec = divmod(k * 1_000_000, 1_000_000_000)
+        driver.joints.publish(js)
+
+    def stamp(msg):
+        return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    assert spin_until(ros_node, lambda: driver.targets and
+                      stamp(driver.targets[-1]) == burst * 1_000_000,
+                      timeout=30.0)
+    spin_until(ros_node, lambda: False, timeout=0.5)
+    answers = [stamp(m) for m in driver.targets if stamp(m) > 0]
+    assert answers == sorted(answers)
+    assert len(answers) < 100, f'{len(answers)} answers to a burst of {burst}: a backlog'

@@ -46,12 +46,12 @@ import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 
+from biped_sim.command_link import CommandLink
 from biped_sim.gait_monitor import GaitMonitor
 from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
                                  DEFAULT_TORQUE_LIMITS, BipedSim, SimulationDiverged)
@@ -59,6 +59,7 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
+from node_support.qos import input_qos, publisher_qos
 from node_support.executor import run_node
 from node_support.readiness import (PublisherHandshake, parse_topic_counts,
                                     writers_matched)
@@ -95,6 +96,10 @@ PARAMETER_SPECS = (
          'clock) is replaced by zero torque', 0.001, 60.0),
     Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
          'and re-publishing the state', 0.01, 60.0),
+    Spec('command_delay_periods', int, 0, '', 'each command acts this many control periods '
+         'after the state it answers (zero torque before the first): a robot\'s command '
+         'latency, deterministic in sync mode (gait_eval --latency-ms computes the same)', 0,
+         100),
     Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
          'start stepping once each of these is connected: /topic or /topic:N, N >= 0 '
          'subscribers (default 1); for a topic this node publishes, N readers its writer '
@@ -164,6 +169,10 @@ class BipedSimNode(Node):
         self.monitor = GaitMonitor()
         self._time_offset_ns = 0   # sim time keeps counting up across resets
         self._torques = np.zeros(len(JOINT_NAMES))
+        # The same wire as the harness's (gait_tools.harness): a command acts its delay after
+        # the state it answers, held until the next one acts.
+        self._link = CommandLink(self.sim.physics_step_ns, len(JOINT_NAMES),
+                                 latency_ns=p['command_delay_periods'] * self.control_ns)
         self._have_command = False
         self._last_command_wall = -math.inf
         self._last_publish_wall = time.monotonic()
@@ -174,12 +183,9 @@ class BipedSimNode(Node):
         self._log = ThrottledLog(self.get_logger())
         self.done = False
 
-        # Publishers keep 10000 messages: a reliable reader (the recorder) that falls up to
-        # 10 s of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
-        # some 6 % of a 10 s walk here, with 1000 a fresh-clone CI walk lost 741 CPG targets).
-        # Subscriptions keep 100.
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
+        qos = input_qos(self.mode)
+        pub_qos = publisher_qos()
         self.pub_joints = self.create_publisher(JointState, '/joint_states', pub_qos)
         self.pub_imu = self.create_publisher(Imu, '/imu', pub_qos)
         self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', pub_qos)
@@ -218,6 +224,7 @@ class BipedSimNode(Node):
         self.get_logger().info(
             f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
             f"physics_timestep={p['physics_timestep']} s duration={p['duration']} s "
+            f"command_delay_periods={p['command_delay_periods']} "
             f"torque_limits={self.sim.torque_limits.tolist()} N m")
         if p['viewer']:
             self._open_viewer()
@@ -327,8 +334,12 @@ class BipedSimNode(Node):
             self._push_pending = None
             self.sim.set_trunk_wrench(force, torque, self.sim.time_ns +
                                       int(round(self.p['push_duration'] * 1e9)))
+        sim = self.sim
+        start_ns = sim.time_ns
+        self._link.send(start_ns, self._torques)
         try:
-            self.sim.step(self._torques)
+            for steps, torques in self._link.hold(start_ns, start_ns + self.control_ns):
+                sim.step(torques, steps)
         except SimulationDiverged as exc:
             self.get_logger().error(f'simulation diverged ({exc}); resetting the robot')
             self._reset_robot()
@@ -441,6 +452,7 @@ class BipedSimNode(Node):
     def _reset_robot(self) -> None:
         self._time_offset_ns += self.sim.time_ns + self.control_ns
         self.sim.reset()
+        self._link.reset()
         self._torques[:] = 0.0
         self.monitor.reset(self.sim.trunk_position[0], self.now_ns)
         self._fall_logged = False

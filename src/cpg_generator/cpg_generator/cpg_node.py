@@ -37,16 +37,17 @@ import sys
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from cpg_generator.factory import create_cpg
-from cpg_generator.matsuoka import MAX_STEP_DT, CpgDivergedError
+from cpg_generator.matsuoka import MAX_STEP_DT
 from cpg_generator.params import (CPG_JOINT_NAMES, PARAMETER_SPECS, parameter_names,
                                   validate_parameter)
-from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, leg_in_stance
+from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
+from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
+from node_support.qos import input_qos, publisher_qos
 from node_support.executor import run_node
 from node_support.readiness import announce_ready, parse_topic_counts, writers_matched
 from node_support.sync import StampPairing, stamp_ns
@@ -65,7 +66,7 @@ NODE_SPECS = (
                      '(newest wrenches)', choices=('sync', 'realtime')),
     spec_params.Spec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
                      'a leg is in stance (its feedback active) when its foot normal force '
-                     'exceeds this', 0.0, 1000.0),
+                     'exceeds this', *STANCE_FORCE_THRESHOLD_RANGE_N),
     spec_params.Spec('ready_when_matched', list, [], '',
                      'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
                      'create ~/ready once each writer has matched N readers; empty: at once',
@@ -122,11 +123,9 @@ class CpgNode(Node):
         self._state_msg = CpgState(model=values['model'],
                                    oscillator_names=list(self.joint_names))
 
-        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
-        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
-        # some 6 % of a 10 s walk here). Subscriptions keep 100.
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
+        qos = input_qos(self.mode)
+        pub_qos = publisher_qos()
         self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', pub_qos)
         self.pub_state = self.create_publisher(CpgState, '/cpg/state', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),
@@ -235,18 +234,17 @@ class CpgNode(Node):
                               f'than {MAX_STEP_DT:g} s): the CPG is not integrated over the '
                               f'gap; its time base is now t = {t_ns * 1e-9:.6f} s')
             dt = 0.0
-        stance = (leg_in_stance(force_left, self.stance_force),
-                  leg_in_stance(force_right, self.stance_force))
-        try:
-            self.cpg.step(dt, angles, rates, *stance)
+        try:   # the same tick as the harness's (cpg_generator.tick)
+            stance, diverged = cpg_tick(self.cpg, dt, angles, rates, force_left, force_right,
+                                        self.stance_force)
         except ValueError as exc:   # the core's own checks; nothing above should reach it
             self._log.error('input', f'{exc}; rejected: CPG not advanced, previous targets '
                             're-sent')
             self._publish(joint_state.header.stamp, *self._stance)
             return
-        except CpgDivergedError as exc:
-            self.get_logger().error(f'CPG diverged ({exc}); reset to its initial state')
-            self.cpg.reset()
+        if diverged:
+            self.get_logger().error(f'CPG diverged at t = {t_ns * 1e-9:.6f} s; reset to its '
+                                    'initial state')
         self._last_stamp_ns = t_ns
         self._stance = stance
         self._publish(joint_state.header.stamp, *stance)

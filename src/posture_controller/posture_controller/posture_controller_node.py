@@ -31,18 +31,17 @@ import time
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
+from node_support.qos import input_qos, publisher_qos
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
-                                trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro,
-                                trunk_yaw_from_quaternion, validate_parameter)
+                                trunk_angles_from_imu, validate_parameter)
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
@@ -96,11 +95,9 @@ class PostureControllerNode(Node):
         self._last_state_ns = None
         self._log = ThrottledLog(self.get_logger())
 
-        # Publishers keep 1000 messages: a reliable reader (the recorder) that falls up to 1 s
-        # of ticks behind, e.g. on a loaded machine, still loses nothing (with 100 it lost
-        # some 6 % of a 10 s walk here). Subscriptions keep 100.
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+        # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
+        qos = input_qos(self.mode)
+        pub_qos = publisher_qos()
         self.publisher = self.create_publisher(Float64MultiArray,
                                                '/effort_controller/commands', pub_qos)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
@@ -248,10 +245,8 @@ class PostureControllerNode(Node):
             return
         imu = inputs['imu']
         q, w = imu.orientation, imu.angular_velocity
-        try:
-            pitch = trunk_pitch_from_quaternion(q.x, q.y, q.z, q.w)
-            pitch_rate = trunk_pitch_rate_from_gyro(q.x, q.y, q.z, q.w, w.x, w.y, w.z)
-            yaw = trunk_yaw_from_quaternion(q.x, q.y, q.z, q.w)
+        try:   # the same conversion as the harness's
+            pitch, pitch_rate, yaw = trunk_angles_from_imu(q.x, q.y, q.z, q.w, w.x, w.y, w.z)
         except ValueError as exc:
             self._reject('imu', f'/imu: {exc}')
             return

@@ -1,0 +1,30 @@
+"""The QoS profiles the loop's nodes share (one place, so they cannot drift apart).
+
+- Publishers keep 10000 messages: a reliable reader (the recorder) that falls up to 10 s of
+  ticks behind on a loaded machine still loses nothing (with 100 it lost some 6 % of a 10 s
+  walk, with 1000 a fresh-clone CI walk lost 741 CPG targets).
+- Loop inputs in sync mode keep 100: every tick is answered, in order (the bag contract).
+- Loop inputs in realtime mode keep the newest one only: a node slower than the period
+  answers the newest state instead of working through a backlog, as a robot's controller must.
+All reliable.
+"""
+from __future__ import annotations
+
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+PUBLISHER_DEPTH = 10000
+SYNC_INPUT_DEPTH = 100
+REALTIME_INPUT_DEPTH = 1
+
+
+def publisher_qos() -> QoSProfile:
+    """Every topic the loop's nodes publish."""
+    return QoSProfile(depth=PUBLISHER_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def input_qos(mode: str) -> QoSProfile:
+    """A loop input (state, targets, commands) of a node in `mode` ('sync' or 'realtime')."""
+    if mode not in ('sync', 'realtime'):
+        raise ValueError(f"mode={mode!r} must be 'sync' or 'realtime'")
+    depth = REALTIME_INPUT_DEPTH if mode == 'realtime' else SYNC_INPUT_DEPTH
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
