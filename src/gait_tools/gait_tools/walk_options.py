@@ -1,0 +1,208 @@
+"""scripts/walk's command line: parsed and checked before any node starts.
+
+    python -m gait_tools.walk_options [WALK OPTIONS...]
+
+Prints the options as shell assignments (``name='value'``, one per line) for scripts/walk to
+``eval``; on a bad option, value, preset or output folder prints one line naming it and exits
+2, so nothing is started and no empty run folder is left behind. The preset is checked the way
+gait_eval reads it: every section is built into its core (gait_tools.harness.ClosedLoop), so a
+value out of range is refused here with the same message a node would give at start-up.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SLOPE_DEG, MAX_TRANSITION_M,
+                               MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
+from node_support.cli import ArgumentParser, number
+
+from gait_tools.gait_eval import PHYSICS_STEP_S
+from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
+
+#: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
+#: (ten topics, one message each per tick; a 30 s walk writes about 87 MB).
+BAG_BYTES_PER_SIM_SECOND = 2.9e6
+
+#: The longest walk: the simulator's ``duration`` parameter allows up to this.
+MAX_DURATION_S = 1e6
+
+MODES = ('sync', 'realtime')
+MAX_COMMAND_DELAY_PERIODS = 100
+
+# Which terrains read each terrain option; given for another terrain, it is refused.
+_TERRAIN_OPTIONS = {
+    'slope_deg': ('slope', 'slope_down_up'),
+    'transition_m': ('slope_down_up',),
+    'roughness': ('uneven',),
+    'seed': ('uneven',),
+}
+_DEFAULTS = {'slope_deg': 10.0, 'transition_m': 1.0, 'roughness': 0.003, 'seed': 0}
+# What the simulator is given for an option its terrain does not read (its own defaults).
+_UNUSED = {'slope_deg': 0.0, 'transition_m': 1.0, 'roughness': 0.0, 'seed': 0}
+
+
+class _Parser(ArgumentParser):
+    """node_support.cli's one-line errors, named as the user typed the command."""
+
+    def error(self, message):
+        self.exit(2, f'walk: {message} (see scripts/walk --help)\n')
+
+
+def _integer(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog='scripts/walk',
+        description='The biped walking through the ROS 2 graph (recorder, cpg_node, '
+        'posture_controller_node, biped_sim_node as separate processes), recorded, with a '
+        'gait report. Writes bag/, logs/ and report/ into --out.',
+        epilog='Exit status: 0 the run completed (fallen or not: the report says), 1 a node '
+        'died, 2 bad options (nothing is started), 130 Ctrl-C, 143 SIGTERM.')
+    parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level',
+                        help='ground shape (default level)')
+    parser.add_argument('--slope-deg', dest='slope_deg', metavar='DEG',
+                        type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, 'deg'),
+                        help="incline [deg] of 'slope' (positive uphill) and of "
+                        "'slope_down_up' (default 10)")
+    parser.add_argument('--transition-m', dest='transition_m', metavar='M',
+                        type=number(MIN_TRANSITION_M, MAX_TRANSITION_M, 'm'),
+                        help="'slope_down_up': length of the downhill part [m] (default 1)")
+    parser.add_argument('--roughness', type=number(0.0, MAX_ROUGHNESS_M, 'm'), metavar='M',
+                        help="'uneven': height amplitude [m] (default 0.003)")
+    parser.add_argument('--seed', type=_integer, help="'uneven': height-field seed (default 0)")
+    parser.add_argument('--duration', type=number(0.0, MAX_DURATION_S, 's', low_open=True),
+                        default=30.0, metavar='S',
+                        help=f'sim time [s], in (0, {MAX_DURATION_S:g}] (default 30)')
+    parser.add_argument('--preset', default='default',
+                        help='preset name (src/cpg_generator/config/NAME.yaml) or a params '
+                        'file (default: default)')
+    parser.add_argument('--mode', choices=MODES, default='sync', help='default sync')
+    parser.add_argument('--control-period', dest='control_period', metavar='S',
+                        type=number(*CONTROL_PERIOD_RANGE_S, 's'),
+                        help="the simulator's control period [s], a multiple of the 0.5 ms "
+                        "physics step (default: the preset's, 0.001)")
+    parser.add_argument('--command-delay-periods', dest='command_delay_periods', metavar='N',
+                        type=_integer, default=0,
+                        help='each command acts N control periods after the state it answers '
+                        "(a robot's latency; in sync mode the run equals gait_eval "
+                        '--latency-ms N * period) (default 0)')
+    parser.add_argument('--out', type=Path, default=None,
+                        help='run folder (default runs/<date>-<time>); must not hold a bag/')
+    parser.add_argument('--runs-dir', type=Path, default=Path('runs'), help=argparse.SUPPRESS)
+    parser.add_argument('--no-report', dest='report', action='store_false',
+                        help='record, but write no report')
+    parser.add_argument('--no-bag', dest='bag', action='store_false',
+                        help='the three nodes alone: no recorder, so no bag and no report')
+    return parser
+
+
+def _nearest_existing(path: Path) -> Path:
+    path = path.absolute()
+    while not path.exists():
+        path = path.parent
+    return path
+
+
+def check_out(out: Path, bag: bool, duration_s: float) -> None:
+    """Refuse an output folder that cannot take this run (ValueError, one line)."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f'--out {out}: exists and is not a folder')
+    if (out / 'bag').exists():
+        raise ValueError(f'--out {out}: {out / "bag"} exists (rosbag2 needs a new folder); '
+                         'choose another --out')
+    base = _nearest_existing(out)
+    if not base.is_dir():
+        raise ValueError(f'--out {out}: {base} is not a folder')
+    try:
+        tempfile.TemporaryDirectory(dir=base).cleanup()
+    except OSError as exc:
+        raise ValueError(f'--out {out}: cannot write in {base}: {exc.strerror}') from None
+    if bag:
+        need = duration_s * BAG_BYTES_PER_SIM_SECOND
+        free = shutil.disk_usage(base).free
+        if need > free:
+            raise ValueError(f'--duration {duration_s:g}: the bag needs about {need / 1e9:.3g} '
+                             f'GB ({BAG_BYTES_PER_SIM_SECOND / 1e6:g} MB per sim second) but '
+                             f'{base} has {free / 1e9:.3g} GB free')
+
+
+def check_preset(preset: str, terrain) -> Path:
+    """The params file of `preset`, after building every section into its core."""
+    from cpg_generator.params import preset_path
+
+    from gait_tools.harness import ClosedLoop, load_preset
+    is_file = preset.endswith(('.yaml', '.yml')) or os.sep in preset or Path(preset).exists()
+    try:
+        path = Path(preset) if is_file else preset_path(preset)
+        ClosedLoop(load_preset(str(path)), terrain)
+    except ValueError as exc:
+        named = str(exc).startswith(preset)   # the message names the file already
+        raise ValueError(f'--preset {exc}' if named else f'--preset {preset}: {exc}') from None
+    return path.resolve()
+
+
+def parse(argv: list[str]) -> dict:
+    """The checked options of scripts/walk (ValueError names the bad one)."""
+    args = build_parser().parse_args(argv)
+    values = vars(args)
+    for name, terrains in _TERRAIN_OPTIONS.items():
+        if values[name] is not None and args.terrain not in terrains:
+            flag = '--' + name.replace('_', '-')
+            raise ValueError(f'{flag} applies to --terrain {" or ".join(terrains)}, not '
+                             f'{args.terrain}')
+        if values[name] is None:
+            values[name] = _DEFAULTS[name] if args.terrain in terrains else _UNUSED[name]
+    flags = {'slope_deg': '--slope-deg', 'transition_m': '--transition-m',
+             'roughness_m': '--roughness', 'seed': '--seed'}
+    try:
+        terrain = TerrainSpec(kind=args.terrain, slope_deg=values['slope_deg'],
+                              transition_m=values['transition_m'],
+                              roughness_m=values['roughness'], seed=values['seed'])
+    except ValueError as exc:
+        field = str(exc).split('=', 1)[0]
+        raise ValueError(f'{flags.get(field, "terrain")}: {exc}') from None
+    if args.out is None:
+        args.out = values['out'] = args.runs_dir / time.strftime('%Y%m%d-%H%M%S')
+    del values['runs_dir']
+    check_out(args.out, args.bag, args.duration)
+    if args.control_period is not None:
+        steps = args.control_period / PHYSICS_STEP_S
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            raise ValueError(f'--control-period {args.control_period:g}: not a multiple of the '
+                             f'{PHYSICS_STEP_S:g} s physics step')
+    if not 0 <= args.command_delay_periods <= MAX_COMMAND_DELAY_PERIODS:
+        raise ValueError(f'--command-delay-periods {args.command_delay_periods}: must be in '
+                         f'[0, {MAX_COMMAND_DELAY_PERIODS}]')
+    values['preset_file'] = check_preset(args.preset, terrain)
+    values['report'] = args.report and args.bag
+    return values
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        values = parse(argv)
+    except ValueError as exc:
+        print(f'walk: {exc}', file=sys.stderr)
+        return 2
+    for name, value in values.items():
+        if isinstance(value, bool):
+            value = int(value)
+        print(f'{name}={shlex.quote("" if value is None else str(value))}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
