@@ -32,7 +32,9 @@ from geometry_msgs.msg import Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
-from ros_helpers import get_parameter, set_parameters, spin_until, wait_for_subscribers
+from ros_helpers import (NODE_EXECUTABLES, descendants, get_parameter, left_running,
+                         processes_running, set_parameters, spin_until,
+                         wait_for_subscribers)
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
@@ -181,36 +183,6 @@ class Listener:
             return -1.0
         clock = clocks[-1][1].clock
         return clock.sec + clock.nanosec * 1e-9
-
-
-def descendants(pid):
-    """Process ids of every descendant of `pid` (from /proc)."""
-    children = {}
-    for stat in Path('/proc').glob('[0-9]*/stat'):
-        try:
-            parent = int(stat.read_text().rsplit(')', 1)[1].split()[1])
-        except (OSError, IndexError, ValueError):
-            continue
-        children.setdefault(parent, []).append(int(stat.parent.name))
-    found, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            found.append(child)
-            todo.append(child)
-    return found
-
-
-def processes_running(pids, executable):
-    """The pids among `pids` running the installed `executable` (scripts/run execs into it)."""
-    found = []
-    for pid in pids:
-        try:
-            argv = Path(f'/proc/{pid}/cmdline').read_bytes().split(b'\0')
-        except OSError:
-            continue
-        if len(argv) > 1 and argv[1].decode(errors='replace').endswith('/' + executable):
-            found.append(pid)
-    return found
 
 
 def walk_preset():
@@ -942,13 +914,11 @@ def test_walk_sigterm_exits_143_with_a_finalised_bag_and_no_processes(procs, tmp
         assert time.monotonic() < deadline and walk.alive(), walk.text()[-2000:]
         time.sleep(0.2)
     started = descendants(walk.pid)
-    assert len(started) >= 4, started          # the four nodes (and their scripts/run shells)
+    for node in NODE_EXECUTABLES:              # the snapshot holds the four nodes
+        assert len(processes_running(started, node)) == 1, (node, started)
     walk.signal(signal.SIGTERM)
     assert walk.wait(90) == 143, walk.text()[-2000:]
-    deadline = time.monotonic() + 20
-    while any(Path(f'/proc/{pid}').exists() for pid in started) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert [pid for pid in started if Path(f'/proc/{pid}').exists()] == []
+    assert left_running(started) == []
     summary = bag_summary(out / 'bag')
     assert summary['topics']['/joint_states']['count'] > 1000
     for log in (out / 'logs').glob('*.log'):   # each node stopped cleanly on walk's SIGINT
@@ -972,9 +942,6 @@ def test_walk_exits_1_naming_a_node_killed_mid_run(procs, tmp_path):
     os.kill(cpg[0], signal.SIGKILL)
     assert walk.wait(90) == 1, walk.text()[-2000:]
     assert 'cpg_node died' in walk.text()
-    deadline = time.monotonic() + 20
-    while any(Path(f'/proc/{pid}').exists() for pid in started) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert [pid for pid in started if Path(f'/proc/{pid}').exists()] == []
+    assert left_running(started) == []
     assert (out / 'bag' / 'metadata.yaml').is_file()
     bag_summary(out / 'bag')

@@ -2,9 +2,9 @@
 
 - the recorded joint trajectory equals the in-process harness's (graph == harness);
 - two sync runs are identical;
-- the bag holds one message per tick on every topic; the report's summary agrees with
-  gait_eval's;
-- SIGINT mid-run leaves a finalised bag and no processes;
+- the bag holds exactly one message per tick on every topic; the report's summary agrees
+  with gait_eval's;
+- SIGINT mid-run leaves a finalised bag and none of the walk's processes;
 - each node starts alone through scripts/run and appears on the graph.
 """
 import json
@@ -15,15 +15,20 @@ import time
 
 import numpy as np
 import pytest
-from ros_helpers import spin_until
+from ros_helpers import (NODE_EXECUTABLES, descendants, left_running, processes_running,
+                         spin_until, watch_descendants)
 
 from biped_sim.terrain import TerrainSpec
-from gait_tools.bag import GRAPH_TOPICS, bag_summary
+from gait_tools.bag import GRAPH_TOPICS, bag_summary, read_messages
 from gait_tools.gait_eval import DEFAULT_PRESET
 from gait_tools.harness import ClosedLoop, load_preset
 from gait_tools.series import read_walk
 
 GRAPH_SECONDS = 10.0
+TICK_NS = 1_000_000          # the default preset's control_period, 1 ms
+#: The simulator publishes the state of t = 0 when it starts stepping and of every tick after
+#: it, the last at t = GRAPH_SECONDS (then it exits): 10001 states.
+TICKS = int(round(GRAPH_SECONDS * 1e9 / TICK_NS)) + 1
 
 
 def walk(ros_env, out, *args, timeout=600):
@@ -31,49 +36,109 @@ def walk(ros_env, out, *args, timeout=600):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def first_per_stamp(stamps_s):
+    """Indices of the first message of each stamp, in order (a re-published state repeats
+    its stamp)."""
+    _, first = np.unique(stamps_s, return_index=True)
+    return np.sort(first)
+
+
 def unique_positions(series):
-    _, first = np.unique(series.joints_t, return_index=True)
-    first = np.sort(first)
+    first = first_per_stamp(series.joints_t)
     return series.joints_t[first], series.position[first]
 
 
 @pytest.fixture(scope='module')
 def graph_run(tmp_path_factory):
     import os
-    out = tmp_path_factory.mktemp('walk') / 'run'
     env = dict(os.environ)
+    if env.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST' or 'ROS_DOMAIN_ID' not in env:
+        pytest.fail('graph tests need ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a private '
+                    'ROS_DOMAIN_ID; run them through scripts/test')   # as conftest's ros_env
+    out = tmp_path_factory.mktemp('walk') / 'run'
     result = walk(env, out, '--duration', str(GRAPH_SECONDS))
     assert result.returncode == 0, result.stderr[-3000:]
     return out, result
 
 
 def test_graph_trajectory_equals_the_harness(graph_run):
+    """The whole 10 s: every tick of the graph against every tick of the harness."""
     out, _ = graph_run
-    t, graph = unique_positions(read_walk(out / 'bag'))
+    series = read_walk(out / 'bag')
     harness = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(GRAPH_SECONDS,
                                                                           record=True)
     trace = harness['trace']
-    n = len(trace['time_ns'])           # the harness stops at a fall; the graph goes on
-    assert n > 100
-    assert np.array_equal(np.round(t[:n] * 1e9).astype(np.int64), trace['time_ns'])
-    difference = np.abs(graph[:n] - trace['positions']).max()
-    assert difference < 1e-6, f'max joint position difference {difference} rad'
+    # The harness stops at a fall and the graph walks on: a fall on either side would leave
+    # part of the run uncompared, so neither may fall, and both must have every tick.
+    assert not harness['fell'], f"the harness fell at {harness['fall_time_s']} s"
+    fell = np.flatnonzero(series.fallen)
+    assert fell.size == 0, \
+        f'the graph fell at {series.status_t[fell[0]]} s: {series.fall_reason[fell[0]]}'
+    expected_ns = np.arange(TICKS) * TICK_NS
+    assert np.array_equal(trace['time_ns'], expected_ns), len(trace['time_ns'])
+    # Same cores, same float64 arithmetic, CDR carries float64 exactly: identical when this
+    # was written (difference 0.0); the 1e-6 bound allows for last-digit noise only.
+    for label, stamps, graph, ours in (
+            ('joint positions', series.joints_t, series.position, trace['positions']),
+            ('joint velocities', series.joints_t, series.velocity, trace['velocities']),
+            ('CPG targets', series.targets_t, series.targets, trace['targets']),
+            ('trunk position', series.odom_t, series.trunk_position, trace['trunk'])):
+        first = first_per_stamp(stamps)
+        assert np.array_equal(np.round(stamps[first] * 1e9).astype(np.int64), expected_ns), \
+            f'{label}: {len(first)} stamps, not the {TICKS} ticks'
+        difference = np.abs(graph[first] - ours).max()
+        assert difference < 1e-6, f'max {label} difference {difference}'
+
+
+def message_stamps(bag):
+    """{topic: stamps [ns] in bag order}; the commands (no header) by receive time."""
+    stamps = {}
+    for topic, received_ns, msg in read_messages(bag):
+        if topic == '/effort_controller/commands':
+            stamp = None
+        else:
+            stamp = msg.clock if topic == '/clock' else msg.header.stamp
+        stamps.setdefault(topic, []).append(
+            received_ns if stamp is None else stamp.sec * 1_000_000_000 + stamp.nanosec)
+    return stamps
 
 
 def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run):
+    """Exactly one message per tick on every topic, TICKS each, and why:
+
+    - the simulator's seven topics (/left_foot/wrench, /right_foot/wrench, /imu,
+      /joint_states, /clock, /ground_truth/odom, /gait/status): one of each per state it
+      publishes, stamped with the state's time (/clock carries it as its clock), from t = 0
+      to t = 10 s. It sends a state again only when no command came for sync_timeout (1 s
+      of wall time), a stall that makes this fail by design;
+    - /cpg/joint_targets and /cpg/state: cpg_node answers each joint state once (with both
+      wrenches of its stamp), the first (t = 0, dt = 0, not integrated) included;
+    - /effort_controller/commands: the controller answers each tick once when all five of
+      its inputs are in, the last too (t = 10 s; the simulator, done, does not apply it).
+      Float64MultiArray has no stamp, so it is counted only.
+    """
     out, _ = graph_run
     summary = bag_summary(out / 'bag')
-    ticks = int(round(GRAPH_SECONDS / 0.001)) + 1
     assert set(summary['topics']) == set(GRAPH_TOPICS)
     for topic, info in summary['topics'].items():
         assert info['type'] == GRAPH_TOPICS[topic]
-        assert info['count'] >= ticks, (topic, info)
+    stamps = message_stamps(out / 'bag')
+    expected_ns = list(np.arange(TICKS) * TICK_NS)
+    log = (out / 'logs' / 'biped_sim_node.log').read_text(errors='replace')
+    stalls = [line for line in log.splitlines() if 'no command for' in line]
+    for topic in GRAPH_TOPICS:
+        assert summary['topics'][topic]['count'] == TICKS, \
+            (topic, summary['topics'][topic]['count'], stalls[:3])
+        if topic != '/effort_controller/commands':
+            assert sorted(stamps[topic]) == expected_ns, (topic, stalls[:3])
     for name in ('index.html', 'summary.json', 'neural_activity.png', 'torques.png',
                  'joint_angles.png', 'hip_phase_portraits.png', 'body_velocity.png',
                  'cpg_frequency.png', 'stick_diagram.png'):
         assert (out / 'report' / name).stat().st_size > 0, name
     report = json.loads((out / 'report' / 'summary.json').read_text())
     harness = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(GRAPH_SECONDS)
+    assert report['fell'] is False, f"the report says the robot fell at {report['fall_time_s']} s"
+    assert report['sim_time_s'] == pytest.approx(GRAPH_SECONDS)
     assert list(report) == list(harness)
     for key in ('fell', 'fall_time_s', 'steps', 'stride_cv', 'segments'):
         assert report[key] == harness[key], key
@@ -92,11 +157,6 @@ def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):
     assert np.array_equal(t1[:n], t2) and np.array_equal(first[:n], second)
 
 
-def node_processes(marker):
-    found = subprocess.run(['pgrep', '-f', marker], capture_output=True, text=True)
-    return found.stdout.split()
-
-
 def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
     out = tmp_path / 'interrupted'
     proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
@@ -111,10 +171,15 @@ def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
     else:
         proc.kill()
         pytest.fail('the walk never made progress')
+    # the walk's process tree now, while it stands, with the four nodes in it (looking for
+    # OUT in command lines afterwards would miss them: only the recorder's names it)
+    started = descendants(proc.pid)
+    for node in NODE_EXECUTABLES:
+        assert len(processes_running(started, node)) == 1, (node, started)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    assert node_processes(str(out)) == []
+    assert left_running(started) == []
     summary = bag_summary(out / 'bag')
     assert summary['topics']['/joint_states']['count'] > 1000
 
@@ -135,11 +200,50 @@ def test_each_node_starts_alone_and_appears_on_the_graph(spawn, ros_node, packag
 def test_no_bag_runs_the_three_nodes_alone_and_reports_the_real_time_factor(tmp_path,
                                                                             ros_env):
     out = tmp_path / 'graph_only'
-    result = walk(ros_env, out, '--duration', '1', '--no-bag')
+    proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '1',
+                             '--no-bag'], env=ros_env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    # a 1 s run ends before a snapshot could be timed: note every descendant while it runs
+    # (stderr is read afterwards: the walk writes a few lines only)
+    seen = watch_descendants(proc, timeout=600)
+    stderr = proc.stderr.read()
+    proc.stderr.close()
+    result = subprocess.CompletedProcess(proc.args, proc.returncode, '', stderr)
     assert result.returncode == 0, result.stderr[-3000:]
+    ran = {executable for executables in seen.values() for executable in executables}
+    assert ran == set(NODE_EXECUTABLES) - {'recorder_node'}, (ran, seen)
     assert not (out / 'bag').exists() and not (out / 'report').exists()
     assert sorted(p.name for p in (out / 'logs').iterdir()) == [
         'biped_sim_node.log', 'cpg_node.log', 'posture_controller_node.log']
     assert re.search(r'1\.000 s of sim time in [0-9.]+ s of wall time since stepping began '
                      r'\(real-time factor [0-9.]+\)', result.stderr), result.stderr[-3000:]
-    assert node_processes(str(out)) == []
+    assert left_running(list(seen)) == []
+
+
+@pytest.mark.parametrize('walk_args, timing', [
+    (['--command-delay-periods', '2'], {'latency_s': 0.002}),
+    (['--control-period', '0.002'], {'control_period_s': 0.002}),
+], ids=['2ms-latency', '2ms-period'])
+def test_a_robot_timing_through_the_graph_equals_the_harness_with_it(ros_env, tmp_path,
+                                                                    walk_args, timing):
+    """The simulator's command delay (sync mode) and control period give the same run as
+    gait_eval's --latency-ms and --control-period: the graph and the harness share the
+    command link (biped_sim.command_link) and the per-tick functions."""
+    from gait_tools.robot_timing import LoopTiming
+    seconds = 3.0
+    out = tmp_path / 'run'
+    result = walk(ros_env, out, '--duration', str(seconds), '--no-report', *walk_args)
+    assert result.returncode == 0, result.stderr[-3000:]
+    series = read_walk(out / 'bag')
+    trace = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec(),
+                       timing=LoopTiming(**timing)).run(seconds, record=True)['trace']
+    first = first_per_stamp(series.joints_t)
+    assert np.array_equal(np.round(series.joints_t[first] * 1e9).astype(np.int64),
+                          trace['time_ns'])
+    difference = np.abs(series.position[first] - trace['positions']).max()
+    assert difference < 1e-6, f'max joint position difference {difference} rad'
+    # and the timing did change the run: the lockstep's trajectory differs
+    lockstep = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(
+        seconds, record=True)['trace']
+    if len(lockstep['time_ns']) == len(trace['time_ns']):
+        assert np.abs(lockstep['positions'] - trace['positions']).max() > 1e-3
