@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from biped_sim.terrain import TerrainSpec
+from biped_sim.terrain import SLOPE_START_M, TerrainSpec
 from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools import metrics
 
@@ -53,10 +53,36 @@ def test_a_hard_push_knocks_the_standing_robot_over():
     assert not calm['fell'] and pushed['fell']
 
 
-def test_slope_down_up_reports_two_segments():
-    result = ClosedLoop(load_preset('thesis'), TerrainSpec(
-        kind='slope_down_up', slope_deg=10, transition_m=1.0)).run(1.0)
-    assert [s['name'] for s in result['segments']] == ['down', 'up']
+def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
+    """The default preset down 1 m of the 10 deg V (thesis 5.8) and up the other side.
+
+    30 s reach the bottom at about 20 s (0.057 m/s downhill) and leave 10 s of upslope, which
+    is the least that gives the up segment a few strides; 2.6 s of wall time."""
+    terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
+    result = ClosedLoop(load_preset('default'), terrain).run(30.0, record=True)
+    assert not result['fell']
+    turn = SLOPE_START_M + terrain.transition_m          # the bottom of the V
+    trunk_x = result['trace']['trunk'][:, 0]
+    # 0.2 m past the bottom, more than two sole lengths (0.075 m): both feet have stepped up
+    # the slope, not only the trunk leaning over its foot
+    assert trunk_x.max() > turn + 0.2, f'the trunk got to x = {trunk_x.max():.3f} m only'
+    down, up = result['segments']
+    assert (down['name'], up['name']) == ('down', 'up')
+    for segment in (down, up):
+        # data on either slope: seconds of it, walking forward at more than 0.02 m/s
+        # (measured 0.057 down, 0.044 up; a gait stepping in place at the foot of the
+        # upslope, as those before main7 did, gives ~0), the CPG running in the band of
+        # test_default_walks.py
+        assert segment['duration_s'] > 5.0, segment
+        assert segment['mean_speed_mps'] > 0.02, segment
+        assert 1.5 < segment['cpg_frequency_hz'] < 3.0, segment
+    # the time in each segment is the time the trunk spent over that part of the ground
+    t = result['trace']['time_ns'] * 1e-9
+    for segment, inside in ((down, (trunk_x >= SLOPE_START_M) & (trunk_x < turn)),
+                            (up, trunk_x >= turn)):
+        assert segment['duration_s'] == pytest.approx(t[inside][-1] - t[inside][0])
+    # thesis Fig. 5.18: the CPG slows on the upslope (README: 2.07 down, 1.94 Hz up)
+    assert up['cpg_frequency_hz'] < down['cpg_frequency_hz']
 
 
 def test_bad_push_is_rejected():
