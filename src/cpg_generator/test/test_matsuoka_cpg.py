@@ -1,5 +1,6 @@
 """The four-oscillator Matsuoka CPG of eq. 5.1-5.3 with the feedback of eq. 5.8-5.9."""
 
+import itertools
 import math
 import warnings
 
@@ -9,7 +10,7 @@ import pytest
 from cpg_generator.analysis import amplitude, frequency_hz, phase_lag_deg, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import cpg_from_preset
-from cpg_generator.matsuoka import CpgDivergedError, MatsuokaCpg
+from cpg_generator.matsuoka import INITIAL_ASYMMETRY, CpgDivergedError, MatsuokaCpg
 from cpg_generator.params import CPG_JOINT_NAMES, MatsuokaCpgParams
 
 ZEROS = (0.0, 0.0, 0.0, 0.0)
@@ -35,28 +36,123 @@ def test_thesis_preset_warns_naming_eq_4_21():
     assert cpg.warning_message == message
 
 
+def cpg_inhibition(p: MatsuokaCpgParams) -> np.ndarray:
+    """W[i, j] >= 0: inhibition of neuron i by neuron j in eq. 5.1 (without feedback).
+
+    Neurons: the extensors of l_hip, l_knee, r_hip, r_knee, then their flexors. Each
+    extensor and its flexor inhibit each other (w_ef); within a leg the hip and knee neurons
+    of the same kind (w_hk); the two hips' neurons of the same kind (w_lr), and the knees'
+    (w_knee_left_right).
+    """
+    w = np.zeros((8, 8))
+    for kind, other in ((0, 4), (4, 0)):
+        for joint in range(4):
+            w[kind + joint, other + joint] = p.w_extensor_flexor
+        for a, b, weight in ((0, 1, p.w_hip_knee), (2, 3, p.w_hip_knee),
+                             (0, 2, p.w_left_right), (1, 3, p.w_knee_left_right)):
+            w[kind + a, kind + b] = w[kind + b, kind + a] = weight
+    return w
+
+
+def cpg_equilibria(p: MatsuokaCpgParams):
+    """Every equilibrium of eq. 5.1-5.3 without feedback, adaptation driven by y (eq. 4.4).
+
+    At rest v = y, so an active neuron (y = u > 0) has (1 + beta) y_i + sum_j W_ij y_j = u0
+    and a silent one u0 - sum_j W_ij y_j <= 0: one linear solve per set of active neurons.
+    Yields (joint targets y_e - y_f, largest real part of the eigenvalues of the linearised
+    dynamics there: < 0 is a stable rest).
+    """
+    w, beta, u0 = cpg_inhibition(p), p.adaptation_gain, p.tonic_input
+    for active in itertools.product((False, True), repeat=8):
+        on = np.array(active)
+        y = np.zeros(8)
+        if on.any():
+            y[on] = np.linalg.solve((1 + beta) * np.eye(8)[np.ix_(on, on)] + w[np.ix_(on, on)],
+                                    np.full(on.sum(), u0))
+        u = u0 - beta * y - w @ y
+        if not (np.all(y[on] > 0) and np.all(u[~on] <= 0)):
+            continue
+        slope = np.diag(on.astype(float))           # dy/du
+        jacobian = np.block([
+            [(-np.eye(8) - w @ slope) / p.tau_membrane, -beta * np.eye(8) / p.tau_membrane],
+            [slope / p.tau_adaptation, -np.eye(8) / p.tau_adaptation]])
+        yield y[:4] - y[4:], float(np.linalg.eigvals(jacobian).real.max())
+
+
 def test_thesis_preset_settles_in_isolation():
-    """Measured: with adaptation driven by y the isolated thesis CPG settles to a fixed
-    posture, left and right mirrored."""
+    """Table 5.2 (eq. 4.21 fails) without feedback settles to the stable rest of eq. 5.1-5.3.
+
+    The rests, derived above by linear algebra and not from a run: the symmetric one (every
+    neuron active, targets 0) is unstable, and there are two stable ones, mirror images:
+    hips +-25/22 = +-1.136 rad, knees -+25/44 = -+0.568 rad. The initial asymmetry of
+    reset() (left extensors, right flexors ahead) picks the one with the left hip extended.
+    """
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', OscillationConditionWarning)
         cpg = cpg_from_preset('thesis')
+    rests = list(cpg_equilibria(cpg.params))
+    stable = [targets for targets, growth in rests if growth < 0]
+    assert len(rests) == 3 and len(stable) == 2
+    assert [np.allclose(t, 0) for t, growth in rests if growth > 0] == [True]
+    left_extended = next(t for t in stable if t[0] > 0)
+    np.testing.assert_allclose(left_extended, [25 / 22, -25 / 44, -25 / 22, 25 / 44],
+                               atol=1e-12)
     _, targets = run_isolated(cpg, 20.0, 0.002)
     assert cpg.frequency_hz == 0.0
     last = targets[-2500:]
     assert max(amplitude(last[:, i]) for i in range(4)) < 1e-4
-    final = targets[-1]
-    np.testing.assert_allclose(final[2:], -final[:2], atol=1e-6)
-    assert abs(final[0]) > 0.5  # a stuck posture, not the symmetric rest state
+    np.testing.assert_allclose(targets[-1], left_extended, atol=1e-6)
+
+
+def reference_isolated_run(p: MatsuokaCpgParams, duration: float, dt: float) -> np.ndarray:
+    """Joint targets y_e - y_f of eq. 5.1-5.3 without feedback, integrated here on their own.
+
+    A second transcription of the equations in matrix form (cpg_inhibition), with its own
+    fixed-step RK4 and the initial state reset() documents; nothing of MatsuokaCpg's
+    integration is used.
+    """
+    w, beta, u0 = cpg_inhibition(p), p.adaptation_gain, p.tonic_input
+    from_membrane = p.adaptation_source == 'membrane'
+
+    def derivative(state):
+        u, v = state[:8], state[8:]
+        y = np.maximum(u, 0.0)
+        return np.concatenate([(u0 - u - beta * v - w @ y) / p.tau_membrane,
+                               ((u if from_membrane else y) - v) / p.tau_adaptation])
+
+    state = np.zeros(16)
+    state[[0, 1, 6, 7]] = INITIAL_ASYMMETRY   # left extensors, right flexors
+    steps = int(round(duration / dt))
+    out = np.zeros((steps, 4))
+    for k in range(steps):
+        k1 = derivative(state)
+        k2 = derivative(state + 0.5 * dt * k1)
+        k3 = derivative(state + 0.5 * dt * k2)
+        k4 = derivative(state + dt * k3)
+        state = state + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        y = np.maximum(state[:8], 0.0)
+        out[k] = y[:4] - y[4:]
+    return out
 
 
 def test_thesis_numbers_with_membrane_driven_adaptation_oscillate_bounded():
-    """Measured: eq. 5.2 as printed (v driven by u) with Table 5.2 oscillates, bounded."""
+    """Eq. 5.2 as printed (v driven by u) with Table 5.2 oscillates, bounded, at 1.6 Hz.
+
+    The thesis gives no frequency for this variant: 1.6 Hz and +-2.25 rad at the hips are
+    what the equations give, checked here against a separate integration of them
+    (reference_isolated_run, at half the step), not against the code's own output.
+    """
     cpg = cpg_from_preset('thesis', adaptation_source='membrane')
     assert cpg.warning_message is None  # the conditions are derived for y-driven adaptation
     _, targets = run_isolated(cpg, 40.0, 0.002)
     early, late = targets[5000:10000, 0], targets[-5000:, 0]
-    assert frequency_hz(late, 0.002) == pytest.approx(1.6, abs=0.1)
+    reference = reference_isolated_run(cpg.params, 40.0, 0.001)[-10000:]
+    assert frequency_hz(late, 0.002) == pytest.approx(frequency_hz(reference[:, 0], 0.001),
+                                                      rel=1e-3)
+    assert amplitude(late) == pytest.approx(amplitude(reference[:, 0]), rel=1e-3)
+    assert amplitude(targets[-5000:, 1]) == pytest.approx(amplitude(reference[:, 1]),
+                                                          rel=1e-3)
+    assert frequency_hz(late, 0.002) == pytest.approx(1.6, abs=0.1)   # README, thesis.yaml
     assert amplitude(late) == pytest.approx(amplitude(early), rel=1e-3)  # neither grows ...
     assert 1.0 < amplitude(late) < 5.0  # ... nor dies
     assert abs(phase_lag_deg(late, targets[-5000:, 2], 0.002)) == pytest.approx(180, abs=2)
