@@ -47,18 +47,23 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 
 from gait_tools.harness import ClosedLoop, Push, load_preset
+from gait_tools.robot_timing import LoopTiming, ModelError
 
 DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 7
+SEARCH_SPACE_VERSION = 8
+"""Bumped when the searched numbers or the objective change (scores of two versions do not
+compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
+(trial_score), target speed 0.15 m/s."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -287,6 +292,41 @@ def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], 
     return cpg, probe
 
 
+def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
+    """The point of SEARCH_SPACE that cpg_from_search_point maps to `preset`'s CPG and
+    controller (the inverse of preset_overrides), for a warm start from a preset file.
+
+    The probe is run on the preset's network shape as cpg_from_search_point runs it, so the
+    point maps back to the same tau, tau' and output gains. Values are clipped into the
+    ranges. Raises NotOscillating when the preset's network does not oscillate.
+    """
+    cpg, controller = preset.get(CPG, {}), preset.get(CONTROLLER, {})
+    ratio = float(cpg['tau_adaptation']) / float(cpg['tau_membrane'])
+    lo, hi = extensor_flexor_bounds(1.0, ratio, float(cpg['adaptation_gain']))
+    point = {name: float(cpg[name]) for name in _CPG_DIRECT}
+    point['adaptation_time_ratio'] = ratio
+    point['w_extensor_flexor_fraction'] = (float(cpg['w_extensor_flexor']) - lo) / (hi - lo)
+    probe_values = {**FIXED_CPG, **{name: point[name] for name in _CPG_DIRECT},
+                    'w_extensor_flexor': lo + point['w_extensor_flexor_fraction'] * (hi - lo),
+                    'tau_membrane': PROBE_TAU_S, 'tau_adaptation': ratio * PROBE_TAU_S,
+                    'output_gain_hip': 1.0, 'output_gain_knee': 1.0, 'output_offset_hip': 0.0,
+                    'output_offset_knee': 0.0}
+    for name in _CPG_DIRECT:
+        if name.startswith('feedback_'):
+            probe_values[name] = 0.0
+    probe = probe_network(probe_values)
+    if probe['frequency_hz'] <= 0.0:
+        raise NotOscillating('the preset\'s isolated network settles (no sustained rhythm)')
+    point['cpg_frequency_hz'] = PROBE_TAU_S * probe['frequency_hz'] / float(cpg['tau_membrane'])
+    point['hip_amplitude_rad'] = float(cpg['output_gain_hip']) * probe['hip_amplitude']
+    point['knee_amplitude_rad'] = float(cpg['output_gain_knee']) * probe['knee_amplitude']
+    for name in _CONTROLLER_DIRECT:
+        if name in controller:
+            point[name] = float(controller[name])
+    return {p.name: min(max(point[p.name], p.low), p.high) for p in SEARCH_SPACE
+            if p.name in point}
+
+
 def preset_overrides(values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
     """Node parameters {node: {name: value}} of one point of SEARCH_SPACE (trial params).
 
@@ -314,16 +354,42 @@ def apply_overrides(base: Mapping[str, Mapping[str, Any]],
 
 @dataclasses.dataclass(frozen=True)
 class Scenario:
-    """One rollout of the objective: a terrain, optionally a push, for `duration_s`."""
+    """One rollout of the objective: a terrain, optionally a push, a robot's timing and
+    model error, for `duration_s`."""
 
     name: str
     terrain: TerrainSpec
     push: Push | None = None
     duration_s: float | None = None  # None: the search's --duration
+    timing: LoopTiming = LoopTiming()
+    model: ModelError = ModelError()
 
     def with_duration(self, duration_s: float) -> Scenario:
         """This scenario with its duration fixed (explicit durations win)."""
         return dataclasses.replace(self, duration_s=self.duration_s or duration_s)
+
+
+_THESIS_STIFFNESS = ModelError().ground_stiffness
+RANDOM_WORLDS = 6
+"""How many random_<k> scenarios exist (random_world)."""
+
+
+def random_world(k: int) -> Scenario:
+    """Level ground in world k, drawn from the ranges a gait must survive on a real robot:
+    control period 1-5 ms (0.5 ms steps), latency 0-6 ms with 0-1 ms jitter, mass x0.85-1.15,
+    ground stiffness x0.5-x8 of the thesis' (log-uniform; x8 is the reading in which 40000 N/m
+    acts at each sole corner), friction 0.5-1.0, IMU noise 0-0.01 rad. World k is the same in
+    every trial and study (seeded by k), so trials compare on the same worlds."""
+    rng = np.random.default_rng([20061, k])
+    period = 0.0005 * int(rng.integers(2, 11))
+    timing = LoopTiming(control_period_s=period, latency_s=float(rng.uniform(0.0, 0.006)),
+                        jitter_s=float(rng.uniform(0.0, 0.001)), seed=k)
+    model = ModelError(mass_scale=float(rng.uniform(0.85, 1.15)),
+                       ground_stiffness=_THESIS_STIFFNESS * float(np.exp(rng.uniform(
+                           np.log(0.5), np.log(8.0)))),
+                       friction=float(rng.uniform(0.5, 1.0)),
+                       imu_noise_rad=float(rng.uniform(0.0, 0.01)))
+    return Scenario(f'random_{k}', TerrainSpec(), timing=timing, model=model)
 
 
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
@@ -341,23 +407,51 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('push_forward', TerrainSpec(), Push(5.0, 0.3, 'forward')),
     Scenario('push_backward', TerrainSpec(), Push(6.3, 0.3, 'backward')),
     Scenario('push_left', TerrainSpec(), Push(5.6, 0.3, 'left')),
+    # A real robot's loop (gait_tools.robot_timing): the corners of the ranges a gait must
+    # survive, one variation or a few at a time.
+    Scenario('level_2ms_latency2', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.002, latency_s=0.002, jitter_s=0.001)),
+    Scenario('level_5ms_latency5', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.005, jitter_s=0.001)),
+    Scenario('level_latency5_heavy_soft', TerrainSpec(),
+             timing=LoopTiming(latency_s=0.005, jitter_s=0.001),
+             model=ModelError(mass_scale=1.15, ground_stiffness=0.5 * _THESIS_STIFFNESS)),
+    Scenario('level_2ms_light_stiff_slippery', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.002),
+             model=ModelError(mass_scale=0.85, ground_stiffness=8 * _THESIS_STIFFNESS,
+                              friction=0.6)),
+    Scenario('slope_down_up_latency2', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                                    transition_m=0.6),
+             timing=LoopTiming(latency_s=0.002, jitter_s=0.001)),
+    Scenario('uneven_s1_latency1_noisy', TerrainSpec('uneven', roughness_m=0.003, seed=1),
+             timing=LoopTiming(latency_s=0.001, jitter_s=0.001),
+             model=ModelError(imu_noise_rad=0.01)),
+    Scenario('push_forward_latency2', TerrainSpec(), Push(5.0, 0.3, 'forward'),
+             timing=LoopTiming(latency_s=0.002, jitter_s=0.001)),
+    *(random_world(k) for k in range(RANDOM_WORLDS)),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
 short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V
 at another phase of the gait, with more speed); bench/walking_envelope.py checks 1 and 2 m.
 The pushes come at different times so no phase of the gait is singled out."""
 
-DEFAULT_SCENARIOS = ('level', 'slope_down_up', 'uneven_s1', 'uneven_s2', 'push_forward',
-                     'push_backward')
+DEFAULT_SCENARIOS = ('level', 'level_2ms_latency2', 'level_5ms_latency5',
+                     'level_latency5_heavy_soft', 'level_2ms_light_stiff_slippery',
+                     'slope_down_up_latency2', 'uneven_s1_latency1_noisy',
+                     'push_forward_latency2', 'random_0', 'random_1', 'random_2', 'random_3')
+"""A new study's rollouts: the nominal loop, the corners of a real robot's timing and model
+error, and four worlds drawn from the whole range (random_world)."""
 GATE_SCENARIO = 'level'
 """Run first. When the robot falls there or does not walk (mean speed below GATE_SPEED_MPS),
-the other rollouts are not run and are assumed to go as this one did (they get its score): a
-pattern that does not walk on level ground is not worth the harder tracks' time."""
+the other rollouts are not run and are assumed to fail at once (they score FALL_SCORE): a
+pattern that does not walk on level ground is not worth the harder tracks' time, and must not
+score better than one that walks there and fails elsewhere (with the gate's own score for the
+skipped rollouts, a search under hard timing settled on standing still)."""
 GATE_SPEED_MPS = 0.025
 
-TARGET_SPEED_MPS = 0.10
-"""The walking target: mean forward speed >= 0.1 m/s."""
-BONUS_SPEED_MPS = 0.15
+TARGET_SPEED_MPS = 0.15
+"""The walking target: mean forward speed >= 0.15 m/s on level ground."""
+BONUS_SPEED_MPS = 0.10
 """Speed above the target earns a bonus up to TARGET + BONUS (0.25 m/s), then nothing more."""
 SPEED_WEIGHT = 2.0
 """Weight of reaching the target speed in a rollout's score (steadiness has weight 1)."""
@@ -380,17 +474,20 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
                perfectly steady stride (a first study with weight 1 settled on steady
                0.07 m/s shuffles).                                        in [0, 3.5]
     Fall at t: FALL_SCORE + t / T + 0.5 clip(d / (v_t T), 0, 1)          in [-2, -0.5]
+    No walk (no fall, v < GATE_SPEED_MPS): scored as a fall at T, about -1: standing still is
+    a failure of a walking controller, or a search under hard timing settles on standing.
 
     v = mean forward speed, d = distance, v_t = TARGET_SPEED_MPS, v_b = BONUS_SPEED_MPS,
     T = rollout duration. Every fall scores below every run without one; among falls, later
     and further is better (so the search climbs out of falling regions).
     """
     distance = float(result['distance_m'])
-    if result['fell']:
-        survived = min(float(result['fall_time_s'] or 0.0) / duration_s, 1.0)
+    speed = float(result['mean_speed_mps'] or 0.0)
+    if result['fell'] or speed < GATE_SPEED_MPS:
+        survived = (min(float(result['fall_time_s'] or 0.0) / duration_s, 1.0) if result['fell']
+                    else 1.0)
         progress = min(max(distance / (TARGET_SPEED_MPS * duration_s), 0.0), 1.0)
         return FALL_SCORE + survived + 0.5 * progress
-    speed = float(result['mean_speed_mps'])
     progress = min(max(speed / TARGET_SPEED_MPS, 0.0), 1.0)
     score = SPEED_WEIGHT * progress
     score += 0.5 * min(max(speed - TARGET_SPEED_MPS, 0.0) / BONUS_SPEED_MPS, 1.0)
@@ -400,9 +497,19 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     return score
 
 
+WORST_SHARE = 0.25
+"""trial_score weighs the worst quarter of the rollouts as much as all of them together."""
+
+
 def trial_score(scores: Sequence[float]) -> float:
-    """The objective: the mean of the rollout scores (a fall costs >= 2.5 against walking)."""
-    return float(sum(scores) / len(scores))
+    """The objective: (mean of all rollout scores + mean of the worst WORST_SHARE of them) / 2.
+
+    A gait that walks in most worlds but falls in one (a knife edge in timing or model) loses
+    about as much as the fall costs (>= 2.5 against walking), not a twelfth of it.
+    """
+    ordered = sorted(float(s) for s in scores)
+    worst = ordered[:max(1, math.ceil(WORST_SHARE * len(ordered)))]
+    return 0.5 * (sum(ordered) / len(ordered) + sum(worst) / len(worst))
 
 
 def _rollout_figures(result: Mapping[str, Any], score: float) -> dict[str, Any]:
@@ -432,14 +539,15 @@ def evaluate_preset(preset: Mapping[str, Mapping[str, Any]], scenarios: Sequence
             continue
         with warnings.catch_warnings():
             warnings.simplefilter('ignore', OscillationConditionWarning)
-            loop = ClosedLoop(preset, scenario.terrain)
+            loop = ClosedLoop(preset, scenario.terrain, timing=scenario.timing,
+                              model=scenario.model)
         result = loop.run(duration, push=scenario.push)
         score = rollout_score(result, duration)
         scores.append(score)
         rollouts[scenario.name] = _rollout_figures(result, score)
         if (gate and scenario.name == GATE_SCENARIO
                 and (result['fell'] or result['mean_speed_mps'] < GATE_SPEED_MPS)):
-            gate_score = score
+            gate_score = FALL_SCORE
     return {'score': trial_score(scores), 'rollouts': rollouts}
 
 
@@ -733,7 +841,7 @@ def _describe_rollouts(rollouts: Mapping[str, Mapping[str, Any]]) -> list[str]:
     lines = []
     for name, r in rollouts.items():
         if r.get('skipped'):
-            lines.append(f'  {name:<14} not run (no walk on level ground): scored as level')
+            lines.append(f'  {name:<14} not run (no walk on level ground): scored as a fall')
             continue
         cv = 'n/a' if r['stride_cv'] is None else f"{r['stride_cv']:.3f}"
         fell = f"FELL at {r['fall_time_s']:.2f} s" if r['fell'] else 'no fall'
@@ -777,6 +885,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help='a new study first tries the best --warm-start-trials points of '
                         'this other study (same storage), clipped into the current ranges')
     parser.add_argument('--warm-start-trials', type=int, default=5)
+    parser.add_argument('--warm-start-preset', default=None, metavar='PRESET',
+                        help='a new study first tries the search point of this preset (name '
+                        'or file; search_point_from_preset), e.g. the current default')
     parser.add_argument('--out', default=None, help='write the best trial as this preset')
     parser.add_argument('--trial', type=int, default=None, metavar='N',
                         help='with --out: write trial N instead of the best (e.g. one chosen on '
@@ -883,6 +994,15 @@ def main(argv=None) -> int:
             study.enqueue_trial(point)
         print(f'gait_search: warm start: {len(points)} points of study {args.warm_start!r} '
               'queued', file=sys.stderr)
+    if args.warm_start_preset and done_before == 0 and args.trials > 0:
+        try:
+            study.enqueue_trial(search_point_from_preset(load_preset(args.warm_start_preset)))
+        except (ValueError, KeyError) as exc:
+            print(f'gait_search: error: --warm-start-preset {args.warm_start_preset}: {exc}',
+                  file=sys.stderr)
+            return 2
+        print(f'gait_search: warm start: the point of preset {args.warm_start_preset!r} queued',
+              file=sys.stderr)
     started = time.time()
     interrupted = False
     if args.trials > 0:
@@ -917,6 +1037,8 @@ def main(argv=None) -> int:
                            'sampler': args.sampler, 'trials': new_trials,
                            'wall_s': round(elapsed, 1), 'finished': _now(),
                            'warm_start': args.warm_start if done_before == 0 else None,
+                           'warm_start_preset': (args.warm_start_preset if done_before == 0
+                                                 else None),
                            **({'note': f'interrupted ({stop.name})'} if interrupted else {})})
     if interrupted:
         return 128 + stop.signum
@@ -951,7 +1073,8 @@ def main(argv=None) -> int:
             f'--params-file {name}) and gait_eval (--params {name}).',
             f'Base preset: {args.base}. Keys commented "searched", "derived" or "fixed" were set '
             "by the search, the others are the base's.",
-            f'Objective: mean of the rollout scores (gait_tools.gait_search.rollout_score) over '
+            f'Objective: gait_tools.gait_search.trial_score (search space v'
+            f'{settings["search_space_version"]}) of the rollout scores (rollout_score) over '
             f'{", ".join(scenarios)}, {args.duration:g} s each.',
             f'{which.capitalize()} {best.number} of study {args.study!r} ({len(complete)} '
             f'complete trials; the best scores {study.best_value:+.4f}), score '
@@ -994,7 +1117,9 @@ def _describe_runs(storage, study_name: str, depth: int = 0) -> list[str]:
         lines.append(f"    {run['trials']} trials, {run['wall_s']:.0f} s wall, seed "
                      f"{run['seed']}, {run['jobs']} jobs, {run['sampler']}, finished "
                      f"{run['finished']}" + (f", warm start from {run['warm_start']!r}"
-                                             if run.get('warm_start') else ''))
+                                             if run.get('warm_start') else '')
+                     + (f", warm start from preset {run['warm_start_preset']!r}"
+                        if run.get('warm_start_preset') else ''))
         lines.append(f"      {run['command']}")
         if run.get('note'):
             lines.append(f"      note: {run['note']}")

@@ -15,9 +15,10 @@ from cpg_generator.analysis import frequency_hz, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
 from gait_tools import gait_eval, gait_search
-from gait_tools.gait_search import (FALL_SCORE, SEARCH_SPACE, NotOscillating, apply_overrides,
-                                    cpg_from_search_point, preset_overrides, preset_text,
-                                    rollout_score)
+from gait_tools.gait_search import (FALL_SCORE, SCENARIOS, SEARCH_SPACE, NotOscillating,
+                                    apply_overrides, cpg_from_search_point, preset_overrides,
+                                    preset_text, random_world, rollout_score,
+                                    search_point_from_preset, trial_score)
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -38,15 +39,31 @@ def _result(fell, distance, duration, cv=None, fall_time=None):
             'mean_speed_mps': distance / (fall_time or duration), 'stride_cv': cv}
 
 
-def test_rollout_score_ranks_falls_below_any_run_without_one():
+def test_rollout_score_ranks_falls_and_standing_below_any_walk():
     best_fall = rollout_score(_result(True, 5.0, 10.0, 0.01, fall_time=9.99), 10.0)
     standing = rollout_score(_result(False, 0.0, 10.0), 10.0)
     walking = rollout_score(_result(False, 1.0, 10.0, cv=0.5), 10.0)
     steady = rollout_score(_result(False, 1.0, 10.0, cv=0.02), 10.0)
     early_fall = rollout_score(_result(True, 0.0, 10.0, fall_time=0.5), 10.0)
-    assert FALL_SCORE <= early_fall < best_fall < standing < walking < steady
+    # standing still the whole run scores as a fall at its end without progress: below a
+    # fall that came after walking most of the way, above an early fall
+    assert FALL_SCORE <= early_fall < standing < best_fall < 0.0 < walking < steady
+    assert standing == pytest.approx(FALL_SCORE + 1.0)
     # stepping in place earns no steadiness
     assert rollout_score(_result(False, 0.0, 10.0, cv=0.0), 10.0) == standing
+
+
+def test_trial_score_weighs_the_worst_quarter_as_much_as_the_mean():
+    walks = [3.0] * 11
+    # one fall in twelve costs half its gap to the mean plus half its gap in the worst three
+    assert trial_score(walks + [3.0]) == pytest.approx(3.0)
+    one_fall = trial_score(walks + [-2.0])
+    mean = (33.0 - 2.0) / 12
+    worst_three = (-2.0 + 3.0 + 3.0) / 3
+    assert one_fall == pytest.approx(0.5 * (mean + worst_three))
+    # the fall costs more than twice what it would cost the plain mean
+    assert 3.0 - one_fall > 2 * (3.0 - mean)
+    assert trial_score([1.0]) == 1.0
 
 
 def test_search_point_sets_the_isolated_frequency_and_amplitudes():
@@ -138,14 +155,29 @@ def test_two_workers_share_one_study(tmp_path):
     assert len(trials) == 2 and all(t.value is not None for t in trials)
 
 
-def test_bad_arguments_are_refused():
-    with pytest.raises(SystemExit):
-        gait_search.main(['--scenarios', 'level,moon'])
-    with pytest.raises(SystemExit):
-        gait_search.main(['--jobs', '0'])
+def refused(capsys, argv) -> str:
+    """The error line of gait_search refusing `argv`: exit status 2 (argparse's usage error),
+    nothing on stdout, the usage and one `gait_search: error: ...` line on stderr."""
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as exit_info:
+        gait_search.main(argv)
+    assert exit_info.value.code == 2
+    out, err = capsys.readouterr()
+    assert out == ''
+    lines = err.strip().splitlines()
+    assert lines[0].startswith('usage: gait_search'), err
+    assert lines[-1].startswith('gait_search: error: '), err
+    assert 'Traceback' not in err
+    return lines[-1]
 
 
-def test_a_chosen_trial_is_written_with_a_note(tmp_path):
+def test_bad_arguments_are_refused(capsys):
+    line = refused(capsys, ['--scenarios', 'level,moon'])
+    assert "--scenarios: unknown ['moon']; known: level, slope_down_up" in line
+    assert refused(capsys, ['--jobs', '0']) == 'gait_search: error: --jobs=0 must be >= 1'
+
+
+def test_a_chosen_trial_is_written_with_a_note(tmp_path, capsys):
     optuna = _optuna()
     storage = f'sqlite:///{tmp_path / "study.db"}'
     assert gait_search.main(TINY + ['--storage', storage, '--study', 'pick']) == 0
@@ -160,9 +192,12 @@ def test_a_chosen_trial_is_written_with_a_note(tmp_path):
     assert f'Trial {chosen.number} of study' in text and 'Note: picked on held-out runs' in text
     assert load_preset(str(out))['cpg_node']['tau_membrane'] == \
         preset_overrides(chosen.params)['cpg_node']['tau_membrane']
+    capsys.readouterr()
     assert gait_search.main(args + ['--trial', '999']) == 2
-    with pytest.raises(SystemExit):   # --trial needs --trials 0
-        gait_search.main(['--trial', '1', '--out', str(out)])
+    assert capsys.readouterr().err.strip().splitlines()[-1] == \
+        "gait_search: error: --trial 999: no complete trial with that number in study 'pick'"
+    assert refused(capsys, ['--trial', '1', '--out', str(out)]) == \
+        'gait_search: error: --trial N writes a chosen trial: use it with --out and --trials 0'
 
 
 @pytest.mark.parametrize('signum, jobs, ignore_sigint', [
@@ -199,3 +234,29 @@ def test_a_signal_stops_the_search_and_records_the_run(tmp_path, signum, jobs, i
         (', Ctrl-C)' if signum == signal.SIGINT else ')')
     assert runs[0]['trials'] >= 1
     assert any(t.value is not None for t in study.trials)
+
+
+def test_the_search_point_of_a_preset_maps_back_to_the_preset():
+    # the warm start from a preset (--warm-start-preset) inverts cpg_from_search_point
+    preset = load_preset('default')
+    point = search_point_from_preset(preset)
+    cpg_values, _ = cpg_from_search_point(point)
+    for name, value in cpg_values.items():
+        if isinstance(value, float):
+            assert value == pytest.approx(preset['cpg_node'][name], rel=1e-6), name
+    for name, value in preset_overrides(point)['posture_controller_node'].items():
+        assert value == pytest.approx(preset['posture_controller_node'][name]), name
+
+
+def test_random_worlds_are_fixed_and_within_the_ranges():
+    for k in range(6):
+        world = random_world(k)
+        assert world == random_world(k) == SCENARIOS[f'random_{k}']
+        period = world.timing.control_period_s
+        assert 0.001 <= period <= 0.005 and round(period / 0.0005) * 0.0005 == period
+        assert 0 <= world.timing.latency_s <= 0.006 and 0 <= world.timing.jitter_s <= 0.001
+        assert 0.85 <= world.model.mass_scale <= 1.15
+        assert 20000 <= world.model.ground_stiffness <= 320000
+        assert 0.5 <= world.model.friction <= 1.0 and world.model.imu_noise_rad <= 0.01
+    assert len({random_world(k).timing for k in range(6)}) == 6
+
