@@ -3,7 +3,8 @@
 
     source scripts/env.sh
     python bench/walking_envelope.py [--preset default | --params FILE.yaml] [--jobs N]
-                                     [--quick] [--json OUT.json]
+                                     [--quick] [--robot-only] [--latency-ms MS]
+                                     [--json OUT.json]
 
 Runs, on the preset (default: the 'default' preset that gait_eval and the nodes use):
 
@@ -14,7 +15,14 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
 - uneven ground of 2, 3 and 5 mm roughness at seeds 0, 3, 4, 5, 6 (not the search's 1, 2), 30 s;
 - pushes forward, backward, left and right of 0.2-1.0 N s at four times spread over a
   stride (10.00, 10.13, 10.27, 10.40 s; the search pushed at 5.0 and 6.3 s), 20 s runs;
-- the thesis preset (Table 5.2/5.3 verbatim) on level ground, 30 s.
+- the thesis preset (Table 5.2/5.3 verbatim) on level ground, 30 s;
+- a real robot's loop on level ground, 60 s each (gait_eval's timing and model flags): every
+  control period of 1, 2, 5 ms with every latency of 0, 2, 5 ms, each without and with 1 ms
+  of jitter; mass x0.85 and x1.15; ground stiffness x0.5, x1 and x8 of the thesis' 40000 N/m;
+  friction 0.6 and 1.0; IMU noise 0.01 rad. --robot-only runs just these.
+
+--latency-ms runs every case (the thesis preset's aside) with that command latency and 1 ms
+of jitter on top of its own.
 
 Each run is exactly one gait_eval invocation (the command is printed with it), here composed
 in process (gait_tools.harness) and spread over --jobs processes. Not a unit test: about
@@ -34,6 +42,9 @@ import warnings
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from gait_tools.harness import ClosedLoop, Push, load_preset
+from gait_tools.robot_timing import LoopTiming, ModelError
+
+THESIS_STIFFNESS = ModelError().ground_stiffness
 
 PUSH_TIMES_S = (10.0, 10.13, 10.27, 10.4)
 PUSH_IMPULSES_NS = (0.2, 0.4, 0.6, 0.8, 1.0)
@@ -58,6 +69,22 @@ class Case:
     seed: int = 0
     push: tuple | None = None  # (time s, impulse N s, direction)
     cpg_overrides: tuple = ()  # ((name, value), ...) applied to the preset's cpg_node
+    control_period_s: float | None = None
+    latency_ms: float = 0.0
+    jitter_ms: float = 0.0
+    mass_scale: float = 1.0
+    ground_stiffness: float = THESIS_STIFFNESS
+    friction: float = ModelError().friction
+    imu_noise_rad: float = 0.0
+
+    def timing(self) -> LoopTiming:
+        return LoopTiming(control_period_s=self.control_period_s,
+                          latency_s=self.latency_ms / 1e3, jitter_s=self.jitter_ms / 1e3,
+                          seed=self.seed)
+
+    def model(self) -> ModelError:
+        return ModelError(mass_scale=self.mass_scale, ground_stiffness=self.ground_stiffness,
+                          friction=self.friction, imu_noise_rad=self.imu_noise_rad)
 
     def terrain(self) -> TerrainSpec:
         return TerrainSpec(self.kind, slope_deg=self.slope_deg, transition_m=self.transition_m,
@@ -78,11 +105,41 @@ class Case:
         if self.push:
             parts.append(f'--push-time {self.push[0]:g} --push-impulse {self.push[1]:g} '
                          f'--push-direction {self.push[2]}')
+        default = Case('', '', '', 0.0)
+        for name, flag in (('control_period_s', '--control-period'),
+                           ('latency_ms', '--latency-ms'), ('jitter_ms', '--jitter-ms'),
+                           ('mass_scale', '--mass-scale'),
+                           ('ground_stiffness', '--ground-stiffness'),
+                           ('friction', '--friction'), ('imu_noise_rad', '--imu-noise')):
+            if getattr(self, name) != getattr(default, name):
+                parts.append(f'{flag} {getattr(self, name):g}')
         command = ' '.join(parts) + ' --json'
         if self.cpg_overrides:
             changed = ', '.join(f'{k}: {v}' for k, v in self.cpg_overrides)
             command += f'   # with cpg_node {changed} (a copy of the preset file)'
         return command
+
+
+def robot_cases(preset: str, duration_s: float) -> list[Case]:
+    """Level ground under a real robot's timing and model error (issue targets: no fall in
+    any of them)."""
+    cases = []
+    for period_ms in (1, 2, 5):
+        for latency_ms in (0, 2, 5):
+            for jitter_ms in (0, 1):
+                cases.append(Case('robot', f'{period_ms} ms period, {latency_ms} ms latency'
+                                  + (f', {jitter_ms} ms jitter' if jitter_ms else ''), preset,
+                                  duration_s, control_period_s=period_ms / 1e3,
+                                  latency_ms=float(latency_ms), jitter_ms=float(jitter_ms)))
+    for scale in (0.85, 1.15):
+        cases.append(Case('robot', f'mass x{scale:g}', preset, duration_s, mass_scale=scale))
+    for factor in (0.5, 1.0, 8.0):
+        cases.append(Case('robot', f'ground stiffness x{factor:g}', preset, duration_s,
+                          ground_stiffness=factor * THESIS_STIFFNESS))
+    for mu in (0.6, 1.0):
+        cases.append(Case('robot', f'friction {mu:g}', preset, duration_s, friction=mu))
+    cases.append(Case('robot', 'IMU noise 0.01 rad', preset, duration_s, imu_noise_rad=0.01))
+    return cases
 
 
 def build_cases(preset: str, quick: bool) -> list[Case]:
@@ -109,7 +166,7 @@ def build_cases(preset: str, quick: bool) -> list[Case]:
                       'slope_down_up', 10.0, 1.0))
     cases.append(Case('thesis', 'thesis, eq. 5.2 literal (v driven by u), level', 'thesis', 30.0,
                       cpg_overrides=(('adaptation_source', 'membrane'),)))
-    return cases
+    return cases + robot_cases(preset, level_s)
 
 
 def run_case(case: Case) -> dict:
@@ -117,7 +174,7 @@ def run_case(case: Case) -> dict:
     warnings.simplefilter('ignore', OscillationConditionWarning)
     preset = load_preset(case.preset)
     preset['cpg_node'].update(dict(case.cpg_overrides))
-    loop = ClosedLoop(preset, case.terrain())
+    loop = ClosedLoop(preset, case.terrain(), case.timing(), case.model())
     push = None if case.push is None else Push(*case.push)
     result = loop.run(case.duration_s, push=push)
     result['case'] = dataclasses.asdict(case)
@@ -170,7 +227,8 @@ def report(results: list[dict]) -> str:
                        f"({_f(up.get('duration_s'), 1)} s); upslope frequency lower: "
                        f"{'yes' if lower else 'no'}; fell: {'yes' if r['fell'] else 'no'}")
         out.append('')
-    for group, title in (('slope', 'Plain slopes'), ('uneven', 'Uneven ground'),
+    for group, title in (('robot', "A real robot's loop and model error, level ground"),
+                         ('slope', 'Plain slopes'), ('uneven', 'Uneven ground'),
                          ('thesis', 'Thesis preset (Table 5.2/5.3 verbatim)')):
         rows = by_group.get(group, [])
         if rows:
@@ -214,11 +272,20 @@ def main(argv=None) -> int:
     group.add_argument('--params', default=None, help='a preset file')
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--quick', action='store_true', help='a smaller, shorter set')
+    parser.add_argument('--robot-only', action='store_true',
+                        help="only the real robot's timing and model error cases")
+    parser.add_argument('--latency-ms', type=float, default=0.0,
+                        help='every case with this command latency (and 1 ms of jitter)')
     parser.add_argument('--json', default=None, help='also write every result here')
     args = parser.parse_args(argv)
     preset = args.params or args.preset
     load_preset(preset)  # fail early on a bad name
-    cases = build_cases(preset, args.quick)
+    cases = (robot_cases(preset, 20.0 if args.quick else 60.0) if args.robot_only
+             else build_cases(preset, args.quick))
+    if args.latency_ms:
+        cases = [dataclasses.replace(c, latency_ms=c.latency_ms + args.latency_ms,
+                                     jitter_ms=c.jitter_ms + 1.0)
+                 if c.group != 'thesis' else c for c in cases]
     start = time.time()
     results = []
     with multiprocessing.get_context('spawn').Pool(max(1, args.jobs)) as pool:

@@ -12,6 +12,9 @@ from gait_tools import metrics
 KEYS = ['fell', 'fall_time_s', 'sim_time_s', 'distance_m', 'mean_speed_mps', 'steps',
         'step_frequency_hz', 'cpg_frequency_hz', 'stride_cv', 'segments', 'wall_time_s',
         'real_time_factor']
+#: gait_eval's JSON adds the timing and model the run used (ClosedLoop.settings).
+SETTINGS_KEYS = ['control_period_s', 'latency_ms', 'jitter_ms', 'mass_scale', 'ground_stiffness',
+                 'ground_damping', 'friction', 'imu_noise_rad']
 
 LIMP = {'cpg_node': {}, 'posture_controller_node': {
     name: 0.0 for name in ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
@@ -26,7 +29,7 @@ def test_gait_eval_json_has_the_documented_keys():
                          timeout=120)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
-    assert list(result) == KEYS
+    assert list(result) == KEYS + SETTINGS_KEYS
     assert result['sim_time_s'] == pytest.approx(1.0)
     assert result['real_time_factor'] > 0
 
