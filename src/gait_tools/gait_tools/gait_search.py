@@ -60,10 +60,11 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 8
+SEARCH_SPACE_VERSION = 9
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
-(trial_score), target speed 0.15 m/s."""
+(trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
+gains allowed (with 5 ms of latency only low gains stand)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -136,15 +137,17 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
                     'K_kd [s] (eq. 5.9). Thesis 0.5.'),
     # --- local controllers, eq. 5.4-5.5 and 5.10 (Table 5.3); log ranges around the thesis
     # values. The lateral PD (eq. 5.13-5.14) stays at Table 5.3: the search is sagittal.
-    SearchParameter('hip_kp', 20.0, 400.0, True,
+    SearchParameter('hip_kp', 3.0, 400.0, True,
                     'k_ph [N m/rad] (eq. 5.4). 10 N m saturation: above ~300 it is bang-bang. '
-                    'Thesis 300.'),
+                    'Thesis 300. From v9 down to 3: of 40 random gain sets only ones near hip 4, '
+                    'knee 9, ankle 3 N m/rad stood 5 s with 5 ms of command latency.'),
     SearchParameter('hip_kd', 0.3, 15.0, True, 'k_dh [N m s/rad]. Thesis 10.'),
-    SearchParameter('knee_kp', 5.0, 200.0, True,
+    SearchParameter('knee_kp', 2.0, 200.0, True,
                     'k_pk [N m/rad] (eq. 5.5). Must carry ~0.5 N m of weight at a bent knee. '
-                    'Thesis 20.'),
+                    'Thesis 20. The default\'s 147 on a ~0.006 kg m^2 shank leaves no phase '
+                    'margin for a delay (v9: from 2).'),
     SearchParameter('knee_kd', 0.1, 8.0, True, 'k_dk [N m s/rad]. Thesis 0.5.'),
-    SearchParameter('ankle_kp', 2.0, 100.0, True,
+    SearchParameter('ankle_kp', 1.0, 100.0, True,
                     'k_p1 [N m/rad] (eq. 5.10), level-foot PD. Thesis 50.'),
     SearchParameter('ankle_kd', 0.01, 5.0, True,
                     'k_d1 [N m s/rad]; a first study (from 0.05) ran to its bottom. Thesis 1.'),
@@ -169,6 +172,15 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
                     'knee target shift towards flexion per rad of upslope (see the hip gain); '
                     '0 is the thesis. Added in search space v6.'),
+    SearchParameter('hip_roll_kp', 2.0, 200.0, True,
+                    'k_p [N m/rad] of the hip roll PD (eq. 5.14). Table 5.3: 100. Searched from '
+                    'v9: with a delay the lateral loop falls first.'),
+    SearchParameter('hip_roll_kd', 0.05, 5.0, True,
+                    'k_d [N m s/rad] of the hip roll PD (eq. 5.14). Table 5.3: 1.'),
+    SearchParameter('ankle_roll_kp', 1.0, 300.0, True,
+                    'k_p [N m/rad] of the ankle roll PD (eq. 5.13). Table 5.3: 200.'),
+    SearchParameter('ankle_roll_kd', 0.02, 5.0, True,
+                    'k_d [N m s/rad] of the ankle roll PD (eq. 5.13). Table 5.3: 2.'),
     SearchParameter('heading_gain', 0.0, 0.5, False,
                     'hip target offsets per rad of heading error (posture_controller.laws'
                     '.heading_hip_offsets); 0 lets the heading drift, as in the thesis. A v6 '
@@ -193,7 +205,8 @@ _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_h
 _CONTROLLER_DIRECT = ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
                       'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
                       'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
-                      'heading_gain')
+                      'heading_gain', 'hip_roll_kp', 'hip_roll_kd', 'ankle_roll_kp',
+                      'ankle_roll_kd')
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures the network shape's frequency and amplitudes."""

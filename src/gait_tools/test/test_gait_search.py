@@ -100,8 +100,12 @@ def test_preset_text_reads_back_and_keeps_the_base():
     document = yaml.safe_load(text)
     expected = apply_overrides(base, preset_overrides(MIDDLE))
     assert {n: s['ros__parameters'] for n, s in document.items()} == expected
-    # lateral gains are not searched: they stay Table 5.3
-    assert expected['posture_controller_node']['hip_roll_kp'] == 100.0
+    # searched keys are the point's (the lateral gains too, from v9); the rest stay the base's
+    assert expected['posture_controller_node']['hip_roll_kp'] == MIDDLE['hip_roll_kp']
+    for node, section in base.items():
+        for name, value in section.items():
+            if name not in preset_overrides(MIDDLE).get(node, {}):
+                assert expected[node][name] == value, name
     assert 'searched [' in text and 'derived' in text
 
 
