@@ -161,6 +161,10 @@ def log_timing(out, period=0.001):
     if found:   # realtime mode: the run's totals are on the last line
         stale, periods, behind = (int(g) for g in found[-1])
         timing.update(late_fraction=stale / max(1, periods), behind_fraction=behind / periods)
+    latency = re.findall(r'command latency \(state published to command received\) p50 '
+                         r'([0-9.]+) ms, p99 ([0-9.]+) ms', text)
+    if latency:
+        timing['command_latency_ms'] = tuple(float(v) for v in latency[-1])
     return timing
 
 
@@ -189,7 +193,7 @@ def bag_timing(bag, skip_s=1.0):
     rtf = (stamps[keep][-1] - stamps[keep][0]) / (recvs[keep][-1] - recvs[keep][0])
     ticks_per_s = (keep.sum() - 1) / ((recvs[keep][-1] - recvs[keep][0]) * 1e-9)
     commands = np.sort(np.array(commands, dtype=float))
-    hop1, hop2, hop3, late, periods = [], [], [], 0, 0
+    hop1, hop2, hop3, state_to_command, late, periods = [], [], [], [], 0, 0
     for k in range(len(stamps) - 1):
         if not keep[k]:
             continue  # start-up: excluded like the RTF
@@ -204,6 +208,7 @@ def bag_timing(bag, skip_s=1.0):
             hop1.append(target - recvs[k])
             hop2.append(commands[j] - target)
         hop3.append(recvs[k + 1] - commands[j])
+        state_to_command.append(commands[j] - recvs[k])
     late = float(late) / max(1, periods)
 
     def pct(values):
@@ -212,6 +217,7 @@ def bag_timing(bag, skip_s=1.0):
             if values.size else (float('nan'), float('nan'))
     return {'rtf': float(rtf), 'ticks_per_s': float(ticks_per_s), 'sim_to_cpg': pct(hop1),
             'cpg_to_controller': pct(hop2), 'controller_to_sim': pct(hop3),
+            'state_to_command': pct(state_to_command),
             'late_fraction': late}
 
 
@@ -329,12 +335,17 @@ def main(argv=None) -> int:
         row('   periods stepped without a fresh command [%] (simulator\'s count)',
             f"{100 * rt['late_fraction']:.2f}", '< 1')
         row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
+        if 'command_latency_ms' in rt:
+            row('   command latency p50 / p99 [ms] (state published to command received)',
+                '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
                  executor=executor)
         rt = bag_timing(Path(tmp) / 'rt' / 'bag')
         row('   the main job (recorder too): loop rate [ticks/s]', f"{rt['ticks_per_s']:,.0f}")
         row('   periods with a late command [%] (from the bag)',
             f"{100 * rt['late_fraction']:.2f}")
+        row('   command latency p50 / p99 [ms] (recorder: state received to command received)',
+            '{:.2f} / {:.2f}'.format(*(v / 1e3 for v in rt['state_to_command'])))
         per_min, workers = search_throughput(args.preset, args.search_seconds)
         row(f'5. search: 10 s rollouts per minute ({workers} workers)', f'{per_min:.0f}',
             '>= 100')

@@ -182,3 +182,24 @@ def test_realtime_mode_counts_commands_that_answer_the_state_as_fresh(spawn, ros
     stale, periods = stale_periods(sim, ros_node)
     assert periods == 1000
     assert stale < periods, (stale, periods)
+
+
+def test_realtime_mode_reports_the_command_latency(spawn, ros_node):
+    # A listener that answers every state at once: the simulator's run totals give the time
+    # from a state's publication to the command, p50 and p99, well under a period's worth of
+    # waiting (a command answering within the 1 s window of the measure).
+    pub = ros_node.create_publisher(Float64MultiArray, '/effort_controller/commands', 10)
+    ros_node.create_subscription(
+        JointState, '/joint_states', lambda msg: pub.publish(Float64MultiArray(data=[0.0] * 10)),
+        10)
+    proc = spawn(['scripts/run', 'biped_sim', 'biped_sim_node', '--ros-args', '-p',
+                  'mode:=realtime', '-p', 'duration:=1.0'])
+    spin_until(ros_node, lambda: proc.poll() is not None, timeout=60.0)
+    assert proc.wait(timeout=10) == 0
+    log = proc.stderr.read()
+    match = re.search(r'command latency \(state published to command received\) p50 ([0-9.]+) '
+                      r'ms, p99 ([0-9.]+) ms over (\d+) commands', log)
+    assert match, log[-2000:]
+    p50, p99, count = float(match.group(1)), float(match.group(2)), int(match.group(3))
+    assert 0.0 < p50 <= p99 < 1000.0
+    assert count > 100

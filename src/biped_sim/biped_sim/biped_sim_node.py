@@ -219,6 +219,7 @@ class BipedSimNode(Node):
             # clock (the timer fired late and caught up): totals for the run, and the totals
             # at the last 5 s report
             self._missed = [0, 0, 0]            # periods, stale, behind
+            self._command_latencies = []
             self._missed_at_report = [0, 0, 0]
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
@@ -374,7 +375,12 @@ class BipedSimNode(Node):
             return
         self._torques[:] = values
         self._have_command = True
-        self._last_command_wall = time.monotonic()
+        now = time.monotonic()
+        if self.mode == 'realtime' and self._started and now - self._last_publish_wall < 1.0:
+            # command latency: from the newest state's publication to this command (a lower
+            # bound for a command that answers an older state)
+            self._command_latencies.append(now - self._last_publish_wall)
+        self._last_command_wall = now
         if self.mode == 'sync' and self._started and not self._paused and not self.done:
             self._step()
 
@@ -445,8 +451,14 @@ class BipedSimNode(Node):
         periods, stale, behind = (self._missed if total else
                                   (a - b for a, b in zip(self._missed, self._missed_at_report)))
         share = 100.0 * stale / max(1, periods)
-        return (f'{stale} of {periods} control periods ({share:.2f} %) stepped without a fresh '
+        text = (f'{stale} of {periods} control periods ({share:.2f} %) stepped without a fresh '
                 f'command ({behind} stepped late, catching up)')
+        if total and self._command_latencies:
+            p50, p99 = np.percentile(self._command_latencies, [50, 99]) * 1e3
+            text += (f'; command latency (state published to command received) p50 '
+                     f'{p50:.2f} ms, p99 {p99:.2f} ms over {len(self._command_latencies)} '
+                     'commands')
+        return text
 
     # ------------------------------------------------------------------ services
     def _reset_robot(self) -> None:
