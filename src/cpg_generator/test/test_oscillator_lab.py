@@ -15,11 +15,38 @@ def run_json(capsys, *argv):
     return json.loads(out)
 
 
+def _two_neuron_frequency(tau=1.0, tau_a=10.0, beta=5.0, u=1.0, w=2.0, dt=0.002):
+    """Frequency [Hz] of eq. 4.17-4.19 (Fig. 4.4's values) integrated here, independently of
+    the package's integrator: a plain RK4 of the four states at a step 10x finer than the
+    lab's, up-crossings of y1 - y2 over the settled second half of 240 s."""
+    import numpy as np
+
+    def rhs(s):
+        y1, y2 = max(s[0], 0.0), max(s[2], 0.0)
+        return np.array([(-s[0] - beta * s[1] - w * y2 + u) / tau, (-s[1] + y1) / tau_a,
+                         (-s[2] - beta * s[3] - w * y1 + u) / tau, (-s[3] + y2) / tau_a])
+    state = np.array([0.1, 0.0, 0.0, 0.0])
+    steps = int(240.0 / dt)
+    out = np.empty(steps)
+    for n in range(steps):
+        k1 = rhs(state)
+        k2 = rhs(state + 0.5 * dt * k1)
+        k3 = rhs(state + 0.5 * dt * k2)
+        k4 = rhs(state + dt * k3)
+        state = state + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out[n] = max(state[0], 0.0) - max(state[2], 0.0)
+    t = dt * np.arange(1, steps + 1)
+    half = t >= 120.0
+    tt, oo = t[half], out[half]
+    up = tt[1:][(oo[:-1] < 0) & (oo[1:] >= 0)]
+    return (len(up) - 1) / (up[-1] - up[0])
+
+
 def test_two_neuron_json(capsys):
     report = run_json(capsys, '--network', 'two_neuron', '--duration', '120', '--dt', '0.02')
     assert JSON_KEYS <= set(report)
     assert report['oscillating'] is True
-    assert report['frequency_hz'] == pytest.approx(0.0821, rel=0.01)
+    assert report['frequency_hz'] == pytest.approx(_two_neuron_frequency(), rel=0.01)
     assert report['matsuoka_2011_frequency_hz'] == pytest.approx(report['frequency_hz'],
                                                                  rel=0.05)
     assert abs(report['phase_lags_deg']['y1->y2']) == pytest.approx(180.0, abs=2)
