@@ -6,6 +6,7 @@ import sys
 import time
 
 import pytest
+from cli_helpers import assert_one_line
 
 ECHO = [sys.executable, '-m', 'gait_tools.topic_echo']
 TIMEOUT = 8.0   # what a refused topic must not be waited on
@@ -17,14 +18,6 @@ def echo(env, *args):
                           text=True, timeout=60, env=env)
     return proc, time.monotonic() - start
 
-
-def assert_one_line(proc, status, *fragments):
-    assert 'Traceback' not in proc.stderr, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], lines[0]
-    assert proc.returncode == status, proc.stderr
 
 
 @pytest.mark.parametrize('topic, reason', [

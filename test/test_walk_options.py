@@ -10,6 +10,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from cli_helpers import assert_one_line
 
 from gait_tools import walk_options
 from gait_tools.gait_report import FIGURES
@@ -23,14 +24,8 @@ def walk(ros_env, *args, timeout=300):
 
 
 def assert_refused(result, *words):
-    """Exit 2 with one line on stderr that contains every word, and no traceback."""
-    lines = result.stderr.strip().splitlines()
-    assert result.returncode == 2, result.stderr
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith('walk: '), lines
-    assert 'Traceback' not in result.stderr
-    for word in words:
-        assert word in lines[0], (word, lines[0])
+    """Exit 2 with one line on stderr, 'walk: ...', that contains every word; nothing on stdout."""
+    assert assert_one_line(result, 2, *words).startswith('walk: ')
     assert result.stdout == ''
 
 

@@ -9,6 +9,7 @@ import sys
 import time
 
 import pytest
+from cli_helpers import assert_one_line
 
 LAB = [sys.executable, '-m', 'cpg_generator.oscillator_lab']
 MEMORY_LIMIT = 2 * 2**30   # the address space a refused run may use: far below 8 GB
@@ -22,15 +23,6 @@ def run_lab(*args, timeout=60):
     return subprocess.run([*LAB, *args], capture_output=True, text=True, timeout=timeout,
                           preexec_fn=limit_memory)
 
-
-def assert_one_line(proc, status, *fragments):
-    assert 'Traceback' not in proc.stderr, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], lines[0]
-    assert proc.returncode == status, proc.stderr
-    return lines[0]
 
 
 @pytest.mark.parametrize('network, limit', [('cpg4', '1000'), ('two_neuron', '10000'),

@@ -256,6 +256,29 @@ def probe_network(cpg_values: Mapping[str, Any], duration_s: float = PROBE_DURAT
             'knee_amplitude': amplitude(knee)}
 
 
+def _probe_shape(values: Mapping[str, float]) -> tuple[dict[str, Any], float, dict]:
+    """(the CPG values the shape fixes, tau'/tau, the probe's measurements) of the network
+    shape in `values` (the direct CPG keys, adaptation_time_ratio, w_extensor_flexor_fraction),
+    run alone at tau = PROBE_TAU_S with unit output gains and no feedback. Raises
+    NotOscillating when it does not oscillate."""
+    cpg = dict(FIXED_CPG)
+    for name in _CPG_DIRECT:
+        cpg[name] = float(values[name])
+    ratio = float(values['adaptation_time_ratio'])
+    lo, hi = extensor_flexor_bounds(1.0, ratio, float(values['adaptation_gain']))
+    cpg['w_extensor_flexor'] = lo + float(values['w_extensor_flexor_fraction']) * (hi - lo)
+    probe_values = dict(cpg, tau_membrane=PROBE_TAU_S, tau_adaptation=ratio * PROBE_TAU_S,
+                        output_gain_hip=1.0, output_gain_knee=1.0, output_offset_hip=0.0,
+                        output_offset_knee=0.0)
+    for name in _CPG_DIRECT:
+        if name.startswith('feedback_'):
+            probe_values[name] = 0.0
+    probe = probe_network(probe_values)
+    if probe['frequency_hz'] <= 0.0:
+        raise NotOscillating('the isolated network settles (no sustained rhythm)')
+    return cpg, ratio, probe
+
+
 def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], dict]:
     """The cpg_node parameters of a search point, and the probe's measurements.
 
@@ -272,21 +295,7 @@ def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], 
                and p.name not in _CONTROLLER_DIRECT]
     if missing:
         raise ValueError(f'search point lacks {missing}')
-    cpg = dict(FIXED_CPG)
-    for name in _CPG_DIRECT:
-        cpg[name] = float(values[name])
-    ratio = float(values['adaptation_time_ratio'])
-    lo, hi = extensor_flexor_bounds(1.0, ratio, float(values['adaptation_gain']))
-    cpg['w_extensor_flexor'] = lo + float(values['w_extensor_flexor_fraction']) * (hi - lo)
-    probe_values = dict(cpg, tau_membrane=PROBE_TAU_S, tau_adaptation=ratio * PROBE_TAU_S,
-                        output_gain_hip=1.0, output_gain_knee=1.0, output_offset_hip=0.0,
-                        output_offset_knee=0.0)
-    for name in _CPG_DIRECT:
-        if name.startswith('feedback_'):
-            probe_values[name] = 0.0
-    probe = probe_network(probe_values)
-    if probe['frequency_hz'] <= 0.0:
-        raise NotOscillating('the isolated network settles (no sustained rhythm)')
+    cpg, ratio, probe = _probe_shape(values)
     tau = PROBE_TAU_S * probe['frequency_hz'] / float(values['cpg_frequency_hz'])
     if tau < MIN_TAU_S:
         raise NotOscillating(f'tau_membrane={tau:.4f} s below {MIN_TAU_S} s')
@@ -319,17 +328,7 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     point = {name: float(cpg[name]) for name in _CPG_DIRECT}
     point['adaptation_time_ratio'] = ratio
     point['w_extensor_flexor_fraction'] = (float(cpg['w_extensor_flexor']) - lo) / (hi - lo)
-    probe_values = {**FIXED_CPG, **{name: point[name] for name in _CPG_DIRECT},
-                    'w_extensor_flexor': lo + point['w_extensor_flexor_fraction'] * (hi - lo),
-                    'tau_membrane': PROBE_TAU_S, 'tau_adaptation': ratio * PROBE_TAU_S,
-                    'output_gain_hip': 1.0, 'output_gain_knee': 1.0, 'output_offset_hip': 0.0,
-                    'output_offset_knee': 0.0}
-    for name in _CPG_DIRECT:
-        if name.startswith('feedback_'):
-            probe_values[name] = 0.0
-    probe = probe_network(probe_values)
-    if probe['frequency_hz'] <= 0.0:
-        raise NotOscillating('the preset\'s isolated network settles (no sustained rhythm)')
+    _, _, probe = _probe_shape(point)
     point['cpg_frequency_hz'] = PROBE_TAU_S * probe['frequency_hz'] / float(cpg['tau_membrane'])
     point['hip_amplitude_rad'] = float(cpg['output_gain_hip']) * probe['hip_amplitude']
     point['knee_amplitude_rad'] = float(cpg['output_gain_knee']) * probe['knee_amplitude']

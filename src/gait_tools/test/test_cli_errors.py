@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import assert_one_line
 from rosbags.typesys.store import Nodetype
 
 from biped_sim.model import JOINT_NAMES
@@ -24,16 +25,6 @@ def run(module, *args, cwd=None, timeout=120):
     return subprocess.run([sys.executable, '-m', module, *map(str, args)], capture_output=True,
                           text=True, timeout=timeout, cwd=cwd)
 
-
-def assert_one_line(proc, status, *fragments):
-    """Exit `status`, no traceback, stderr exactly one line holding every fragment."""
-    assert 'Traceback' not in proc.stderr, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], lines[0]
-    assert proc.returncode == status, proc.stderr
-    return lines[0]
 
 
 # ------------------------------------------------------------------------- bad preset files
