@@ -447,12 +447,15 @@ short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s re
 at another phase of the gait, with more speed); bench/walking_envelope.py checks 1 and 2 m.
 The pushes come at different times so no phase of the gait is singled out."""
 
-DEFAULT_SCENARIOS = ('level', 'level_2ms_latency2', 'level_5ms_latency5',
-                     'level_latency5_heavy_soft', 'level_2ms_light_stiff_slippery',
-                     'slope_down_up_latency2', 'uneven_s1_latency1_noisy',
-                     'push_forward_latency2', 'random_0', 'random_1', 'random_2', 'random_3')
-"""A new study's rollouts: the nominal loop, the corners of a real robot's timing and model
-error, and four worlds drawn from the whole range (random_world)."""
+DEFAULT_SCENARIOS = ('level', 'slope_down10', 'slope_up10', 'slope_down_up',
+                     'level_2ms_latency2', 'level_5ms_latency5', 'level_latency5_heavy_soft',
+                     'level_2ms_light_stiff_slippery', 'slope_down_up_latency2',
+                     'uneven_s1_latency1_noisy', 'push_forward_latency2', 'random_0',
+                     'random_1', 'random_2', 'random_3')
+"""A new study's rollouts: the nominal loop on level ground and the thesis' 10 deg slopes,
+the corners of a real robot's timing and model error, and four worlds drawn from the whole
+range (random_world). Without the nominal slopes a v9 study (rt4, 360 trials) found gaits that
+survive 19-21 of 26 timing cases at 0.15-0.18 m/s with small 4 Hz steps, and fall on the V."""
 GATE_SCENARIO = 'level'
 """Run first. When the robot falls there or does not walk (mean speed below GATE_SPEED_MPS),
 the other rollouts are not run and are assumed to fail at once (they score FALL_SCORE): a
