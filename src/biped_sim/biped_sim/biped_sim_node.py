@@ -13,7 +13,15 @@ Modes (parameter `mode`):
   runs give the same messages. If no command comes within `sync_timeout` (wall clock), it
   warns (throttled) and publishes tick t again, so a restarted controller picks the run up.
 - realtime: steps at wall-clock pace and holds the last command; a command older than
-  `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would.
+  `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would. Its
+  inputs keep the newest message only (node_support.qos). The run totals give the periods
+  stepped without a fresh command and the command latency (state published to command
+  received, p50/p99).
+
+In both modes each command goes down a command link (biped_sim.command_link, the harness's
+too): with `command_delay_periods` N it acts N control periods after the state it answers, the
+previous command held until then (zero torque before the first), a robot's latency, so a sync
+run with N equals gait_eval with --latency-ms N x the period.
 
 In both modes stepping starts once every topic in `wait_for_topics` (`/topic` or `/topic:N`)
 is connected (by default /joint_states and /effort_controller/commands: a controller is
