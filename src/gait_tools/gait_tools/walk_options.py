@@ -11,12 +11,12 @@ value out of range is refused here with the same message a node would give at st
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import shutil
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SLOPE_DEG, MAX_TRANSITION_M,
@@ -69,7 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
         'posture_controller_node, biped_sim_node as separate processes), recorded, with a '
         'gait report. Writes bag/, logs/ and report/ into --out.',
         epilog='Exit status: 0 the run completed (fallen or not: the report says), 1 a node '
-        'died, 2 bad options (nothing is started), 130 Ctrl-C, 143 SIGTERM.')
+        'died or the report failed, 2 bad options (nothing is started), 130 Ctrl-C, 143 '
+        'SIGTERM.')
     parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level',
                         help='ground shape (default level)')
     parser.add_argument('--slope-deg', dest='slope_deg', metavar='DEG',
@@ -139,18 +140,18 @@ def check_out(out: Path, bag: bool, duration_s: float) -> None:
 
 
 def check_preset(preset: str, terrain) -> Path:
-    """The params file of `preset`, after building every section into its core."""
-    from cpg_generator.params import preset_path
-
+    """The params file of `preset` (a name or a file, as gait_eval reads it), after building
+    every section into its core."""
     from gait_tools.harness import ClosedLoop, load_preset
-    is_file = preset.endswith(('.yaml', '.yml')) or os.sep in preset or Path(preset).exists()
     try:
-        path = Path(preset) if is_file else preset_path(preset)
-        ClosedLoop(load_preset(str(path)), terrain)
+        loaded = load_preset(preset)
+        with warnings.catch_warnings():   # e.g. eq. 4.21 for the thesis preset: cpg_node logs it
+            warnings.simplefilter('ignore')
+            ClosedLoop(loaded, terrain)
     except ValueError as exc:
         named = str(exc).startswith(preset)   # the message names the file already
         raise ValueError(f'--preset {exc}' if named else f'--preset {preset}: {exc}') from None
-    return path.resolve()
+    return Path(loaded.source).resolve()
 
 
 def parse(argv: list[str]) -> dict:
