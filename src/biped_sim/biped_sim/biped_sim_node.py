@@ -62,9 +62,10 @@ from std_srvs.srv import SetBool, Trigger
 from biped_sim.command_link import CommandLink
 from biped_sim.gait_monitor import GaitMonitor
 from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
-                                 DEFAULT_TORQUE_LIMITS, BipedSim, SimulationDiverged)
+                                 DEFAULT_TORQUE_LIMITS, PHYSICS_TIMESTEP_S, BipedSim,
+                                 SimulationDiverged)
 from biped_sim.model import JOINT_NAMES
-from biped_sim.terrain import TERRAIN_KINDS, TerrainSpec
+from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
 from node_support.qos import input_qos, publisher_qos
@@ -83,7 +84,7 @@ PARAMETER_SPECS = (
          'arrives; realtime: step at wall-clock pace', choices=('sync', 'realtime')),
     Spec('control_period', float, 0.001, 's', 'time between published states; each command '
          'is held this long (an integer multiple of physics_timestep)', 0.0001, 0.1),
-    Spec('physics_timestep', float, 0.0005, 's', 'MuJoCo step (thesis T_s = 0.5 ms)',
+    Spec('physics_timestep', float, PHYSICS_TIMESTEP_S, 's', 'MuJoCo step (thesis T_s = 0.5 ms)',
          0.00001, 0.002),
     Spec('terrain', str, 'level', '', 'ground shape', choices=TERRAIN_KINDS),
     Spec('slope_deg', float, 0.0, 'deg', "incline of 'slope' (positive uphill) and of "
@@ -91,7 +92,7 @@ PARAMETER_SPECS = (
     Spec('transition_m', float, 1.0, 'm', "length of the downhill part of 'slope_down_up'",
          0.05, 100.0),
     Spec('roughness_m', float, 0.0, 'm', "height amplitude of 'uneven'", 0.0, 0.05),
-    Spec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, 2**31 - 1),
+    Spec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, MAX_SEED),
     Spec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
          'from; empty for the home keyframe', item=float, length=len(JOINT_NAMES),
          allow_empty=True),

@@ -34,6 +34,18 @@ DEFAULT_FALL_HEIGHT_M = 0.15
 DEFAULT_FALL_TILT_DEG = 45.0
 
 _NS_PER_S = 1_000_000_000
+
+PHYSICS_TIMESTEP_S = 0.0005
+"""The default MuJoCo step [s], the thesis' T_s = 0.5 ms."""
+
+
+def control_period_problem(control_period: float, physics_timestep: float) -> str | None:
+    """Why `control_period` [s] cannot be held in whole physics steps, or None when it can."""
+    steps = control_period / physics_timestep
+    if abs(steps - round(steps)) > 1e-9 * steps:
+        return (f'control_period={control_period:g} s is not a multiple of the '
+                f'{physics_timestep:g} s physics step')
+    return None
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
                         mujoco.mjtWarning.mjWARN_BADQACC)
 
@@ -87,17 +99,17 @@ class BipedSim:
     """
 
     def __init__(self, terrain: TerrainSpec = TerrainSpec(), control_period=0.001,
-                 physics_timestep=0.0005, torque_limits=None, initial_pose=None,
+                 physics_timestep=PHYSICS_TIMESTEP_S, torque_limits=None, initial_pose=None,
                  fall_height=DEFAULT_FALL_HEIGHT_M, fall_tilt_deg=DEFAULT_FALL_TILT_DEG,
                  ground: GroundContactParams = GroundContactParams(), mass_scale=1.0):
         if not isinstance(terrain, TerrainSpec):
             raise ValueError(f'terrain={terrain!r} must be a TerrainSpec')
         _check_number('physics_timestep', physics_timestep, 1e-5, 0.002)
         _check_number('control_period', control_period, physics_timestep, 0.1)
+        problem = control_period_problem(control_period, physics_timestep)
+        if problem:
+            raise ValueError(problem)
         substeps = control_period / physics_timestep
-        if abs(substeps - round(substeps)) > 1e-9 * substeps:
-            raise ValueError(f'control_period={control_period} must be an integer multiple of '
-                             f'physics_timestep={physics_timestep}')
         _check_number('fall_height', fall_height, 0.0, 0.3)
         _check_number('fall_tilt_deg', fall_tilt_deg, 1e-9, 180.0)
         _check_number('mass_scale', mass_scale, 0.5, 2.0)

@@ -29,7 +29,8 @@ import sys
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
 from cpg_generator.params import load_params_file
-from node_support.cli import ArgumentParser, number
+from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
+from node_support.cli import ArgumentParser, integer, number
 
 from gait_tools.harness import (MAX_DURATION_S, MAX_PUSH_IMPULSE_NS, PUSH_DIRECTIONS, ClosedLoop,
                                 Preset, Push, load_preset)
@@ -40,8 +41,6 @@ from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
                                      LoopTiming, ModelError)
 
 DEFAULT_PRESET = 'default'
-PHYSICS_STEP_S = 0.0005
-"""The simulator's physics step (biped_sim_node's physics_timestep default, thesis T_s)."""
 _MODEL = ModelError()
 
 
@@ -61,7 +60,8 @@ def build_parser() -> ArgumentParser:
                         help="'slope_down_up': length of the downhill part [m] (default 1)")
     parser.add_argument('--roughness', type=number(0.0, MAX_ROUGHNESS_M, 'm'), default=0.003,
                         help="'uneven': height amplitude [m] (default 0.003)")
-    parser.add_argument('--seed', type=int, default=0, help="'uneven': height-field seed")
+    parser.add_argument('--seed', type=integer(0, MAX_SEED), default=0,
+                        help="'uneven': height-field seed")
     parser.add_argument('--duration', type=number(0.0, MAX_DURATION_S, 's', low_open=True),
                         default=30.0, help='sim time [s] (30)')
     group = parser.add_mutually_exclusive_group()
@@ -129,13 +129,10 @@ def main(argv=None) -> int:
     if args.push_time is not None and args.push_time >= args.duration:
         parser.error(f'argument --push-time: {args.push_time:g} s is not before --duration '
                      f'{args.duration:g} s (the run would end before the push)')
-    if not 0 <= args.seed <= MAX_SEED:
-        parser.error(f'argument --seed: {args.seed} is out of range; allowed: [0, {MAX_SEED}]')
     if args.control_period is not None:
-        steps = args.control_period / PHYSICS_STEP_S
-        if abs(steps - round(steps)) > 1e-9 * steps:
-            parser.error(f'argument --control-period: {args.control_period:g} s is not a '
-                         f'multiple of the {PHYSICS_STEP_S:g} s physics step')
+        problem = control_period_problem(args.control_period, PHYSICS_TIMESTEP_S)
+        if problem:
+            parser.error(f'argument --control-period: {problem}')
     try:
         terrain = terrain_from_args(args)
         push = None if args.push_time is None else Push(args.push_time, args.push_impulse,

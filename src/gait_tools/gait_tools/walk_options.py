@@ -19,11 +19,11 @@ import time
 import warnings
 from pathlib import Path
 
-from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SLOPE_DEG, MAX_TRANSITION_M,
+from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
-from node_support.cli import ArgumentParser, number
+from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
+from node_support.cli import ArgumentParser, integer, number
 
-from gait_tools.gait_eval import PHYSICS_STEP_S
 from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
 
 #: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
@@ -55,13 +55,6 @@ class _Parser(ArgumentParser):
         self.exit(2, f'walk: {message} (see scripts/walk --help)\n')
 
 
-def _integer(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not an integer') from None
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog='scripts/walk',
@@ -82,7 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="'slope_down_up': length of the downhill part [m] (default 1)")
     parser.add_argument('--roughness', type=number(0.0, MAX_ROUGHNESS_M, 'm'), metavar='M',
                         help="'uneven': height amplitude [m] (default 0.003)")
-    parser.add_argument('--seed', type=_integer, help="'uneven': height-field seed (default 0)")
+    parser.add_argument('--seed', type=integer(0, MAX_SEED),
+                        help="'uneven': height-field seed (default 0)")
     parser.add_argument('--duration', type=number(0.0, MAX_DURATION_S, 's', low_open=True),
                         default=30.0, metavar='S',
                         help=f'sim time [s], in (0, {MAX_DURATION_S:g}] (default 30)')
@@ -95,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="the simulator's control period [s], a multiple of the 0.5 ms "
                         "physics step (default: the preset's, 0.001)")
     parser.add_argument('--command-delay-periods', dest='command_delay_periods', metavar='N',
-                        type=_integer, default=0,
+                        type=integer(0, MAX_COMMAND_DELAY_PERIODS), default=0,
                         help='each command acts N control periods after the state it answers '
                         "(a robot's latency; in sync mode the run equals gait_eval "
                         '--latency-ms N * period) (default 0)')
@@ -179,13 +173,9 @@ def parse(argv: list[str]) -> dict:
     del values['runs_dir']
     check_out(args.out, args.bag, args.duration)
     if args.control_period is not None:
-        steps = args.control_period / PHYSICS_STEP_S
-        if abs(steps - round(steps)) > 1e-9 * steps:
-            raise ValueError(f'--control-period {args.control_period:g}: not a multiple of the '
-                             f'{PHYSICS_STEP_S:g} s physics step')
-    if not 0 <= args.command_delay_periods <= MAX_COMMAND_DELAY_PERIODS:
-        raise ValueError(f'--command-delay-periods {args.command_delay_periods}: must be in '
-                         f'[0, {MAX_COMMAND_DELAY_PERIODS}]')
+        problem = control_period_problem(args.control_period, PHYSICS_TIMESTEP_S)
+        if problem:
+            raise ValueError(f'--control-period: {problem}')
     values['preset_file'] = check_preset(args.preset, terrain)
     values['report'] = args.report and args.bag
     return values

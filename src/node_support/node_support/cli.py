@@ -44,3 +44,19 @@ def number(low: float = -math.inf, high: float = math.inf, unit: str = '',
 
     parse.__name__ = 'number'
     return parse
+
+
+def integer(low: int, high: int):
+    """An argparse ``type``: an integer in [low, high], reported like :func:`number`'s."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not an integer; allowed: '
+                                             f'[{low}, {high}]') from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f'{text} is out of range; allowed: [{low}, {high}]')
+        return value
+
+    parse.__name__ = 'integer'
+    return parse
