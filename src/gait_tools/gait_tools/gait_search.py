@@ -454,8 +454,8 @@ DEFAULT_SCENARIOS = ('level', 'slope_down10', 'slope_up10', 'slope_down_up',
                      'random_1', 'random_2', 'random_3')
 """A new study's rollouts: the nominal loop on level ground and the thesis' 10 deg slopes,
 the corners of a real robot's timing and model error, and four worlds drawn from the whole
-range (random_world). Without the nominal slopes a v9 study (rt4, 360 trials) found gaits that
-survive 19-21 of 26 timing cases at 0.15-0.18 m/s with small 4 Hz steps, and fall on the V."""
+range (random_world). The nominal slopes keep the thesis' envelope in the objective: without
+them the robust rollouts favour small, fast steps that fall on the V."""
 GATE_SCENARIO = 'level'
 """Run first. When the robot falls there or does not walk (mean speed below GATE_SPEED_MPS),
 the other rollouts are not run and are assumed to fail at once (they score FALL_SCORE): a
