@@ -102,6 +102,11 @@ class BagWriter:
         self._writer.write(self._connections[topic], timestamp_ns, data)
         self.counts[topic] += 1
 
+    @property
+    def closed(self) -> bool:
+        """True once the bag is finalised."""
+        return self._closed
+
     def close(self) -> None:
         """Finalise the bag; safe to call twice."""
         if not self._closed:

@@ -119,7 +119,9 @@ class RecorderNode(Node):
         super().destroy_node()
 
     def close(self) -> None:
-        """Finalise the bag and log what it holds."""
+        """Finalise the bag and log what it holds (once; safe to call twice)."""
+        if self.writer.closed:
+            return
         self.writer.close()
         total = sum(self.writer.counts.values())
         self.get_logger().info(f'bag closed: {total} messages in {self.writer.path}')

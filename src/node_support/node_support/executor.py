@@ -7,18 +7,15 @@ parameter, exit 2). The EventsExecutor costs much less per message: the three-no
 ran at 0.84 x real time against 0.45 x, 1.59 ms of CPU per tick in all against 3.65
 (`bench/perf.py` on this 2-core machine, 2026-12-13; see the top-level README, Performance).
 
-It is opt-in because of a shutdown hang seen once with it: in a fresh-clone CI run
-(2026-12-13 13:00 UTC, test_every_idle_node_exits_0_on_sigint_and_the_bag_is_finalised) an idle
-cpg_node logged "SIGINT received: shutting down", i.e. its spin loop and the executor's
-shutdown had returned, and was still running 30 s later, in destroy_node or rclpy's shutdown.
-Seen once more in 140 standalone start-SIGINT cycles of the four idle nodes (biped_sim_node
-that time; a py-spy dump: the main thread holds the GIL and spins in Node.destroy_node, in
-`destroy_when_not_in_use()`, i.e. in rcl/rmw/Fast DDS tearing the node down, after every
-publisher, subscription and timer had been destroyed), and not in 880 other cycles (120 on
-2026-12-13 morning, 540 idle and 200 with two CPU burners that afternoon) nor in 36 runs of
-that test. Its cause is not known; no such hang has been seen with the SingleThreadedExecutor.
-A node that does not stop on Ctrl-C is a safety defect, so the default is the executor without
-it until the hang is understood.
+It is opt-in because of a shutdown hang seen with it: an idle node logged "SIGINT received:
+shutting down", i.e. its spin loop and the executor's shutdown had returned, and was still
+running 30 s later; a py-spy dump showed the main thread holding the GIL in Node.destroy_node,
+in `destroy_when_not_in_use()` (rcl/rmw/Fast DDS tearing the node down, after every
+publisher, subscription and timer had been destroyed). Seen twice in about a thousand
+start-SIGINT cycles of the four idle nodes. The SingleThreadedExecutor is not free of it
+either: in a CI run a biped_sim_node that had rejected a start-up parameter printed its
+error and was still running 60 s later. The cause is not known, so the teardown is bounded
+instead (:class:`Teardown`): a node that is told to stop, stops.
 
 Until 2026-12-13 graph tests also failed now and then with it at start-up. The cause was
 DDS discovery at start-up, which both executors share, not the executor: a participant running
@@ -62,11 +59,15 @@ Exit codes of every node's `main()`:
 """
 from __future__ import annotations
 
+import faulthandler
 import os
 import signal
 import sys
+import threading
 import time
+import traceback
 from collections.abc import Callable
+from typing import NoReturn
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -80,6 +81,7 @@ EXECUTORS = ('events', 'single')
 DEFAULT_EXECUTOR = 'single'
 EXIT_OK = 0
 EXIT_BAD_PARAMETER = 2
+EXIT_ERROR = 1
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
@@ -155,18 +157,78 @@ def _drain(executor, node, progress: Callable[[], int]) -> None:
             last, quiet_since = count, now
 
 
+#: after the spin (and a node's `close()`), destroying the node and shutting rclpy down get this
+#: long [s] before the process is ended anyway (see :class:`Teardown`)
+TEARDOWN_LIMIT_S = 5.0
+#: how much later faulthandler's C watchdog ends a teardown stuck with the GIL held [s]
+TEARDOWN_BACKSTOP_S = 2.0
+
+
+class Teardown:
+    """The end of a node's process, under one deadline: destroy the node, shut rclpy down, exit.
+
+    rcl/rmw can hang while a node is destroyed (a Fast DDS thread waited on for ever, seen
+    about once in a thousand shutdowns on this machine, with either executor). By then nothing
+    is left to save: the spin has stopped and the node's data is closed. So the steps run
+    under one deadline of `limit_s`: past it, a watchdog thread prints one line,
+    ``<node>: teardown stuck in <step> for <limit_s> s; exiting with status <status>``, and
+    ends the process with the status it would have had. A hang that holds the GIL (inside
+    C++ code) stops that thread too; faulthandler's watchdog, a C thread, then ends the process
+    TEARDOWN_BACKSTOP_S later, with status 1 and every thread's stack on stderr. The
+    interpreter's own finalisation (collecting what is left of DDS) is not run: after the last
+    step the process ends with ``os._exit(status)``, its output flushed.
+    """
+
+    def __init__(self, name: str, status: int, limit_s: float):
+        self.name, self.status, self.limit_s = name, status, limit_s
+        self.step = 'starting'
+        self._finished = threading.Event()
+        faulthandler.dump_traceback_later(limit_s + TEARDOWN_BACKSTOP_S, exit=True)
+        threading.Thread(target=self._watch, name='teardown-watchdog', daemon=True).start()
+
+    def _watch(self) -> None:
+        if not self._finished.wait(self.limit_s):
+            print(f'{self.name}: teardown stuck in {self.step} for {self.limit_s:g} s; '
+                  f'exiting with status {self.status}', file=sys.stderr, flush=True)
+            _exit(self.status)
+
+    def run(self, step: str, action: Callable[[], object]) -> None:
+        """Run one step; an exception in it is printed in one line and teardown goes on."""
+        self.step = step
+        try:
+            action()
+        except Exception as exc:   # the run is over: a failed clean-up must not stop the exit
+            print(f'{self.name}: {step} failed: {exc!r}', file=sys.stderr, flush=True)
+
+    def exit(self) -> NoReturn:
+        self._finished.set()
+        faulthandler.cancel_dump_traceback_later()
+        _exit(self.status)
+
+
+def _exit(status: int) -> NoReturn:
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(status)
+
+
 def run_node(make_node: Callable[[], object], name: str, args=None,
-             done: Callable[[object], bool] | None = None) -> int:
-    """The `main()` of a node: init, build, spin, clean shutdown; returns the exit code.
+             done: Callable[[object], bool] | None = None) -> NoReturn:
+    """The `main()` of a node: init, build, spin, teardown; ends the process with its status.
 
     EXIT_OK after SIGINT, SIGTERM or `done(node)`; EXIT_BAD_PARAMETER (after printing the
-    reason in one line) when the node rejects a start-up parameter or its files. A node with a
-    `drain_progress()` method (the recorder: messages written) is drained before it is
-    destroyed (see :func:`spin`).
+    reason in one line) when the node rejects a start-up parameter or its files; 1 (after
+    the traceback) for an unexpected error. A node with a `drain_progress()` method (the
+    recorder: messages written) is drained before it is destroyed (see :func:`spin`); one with
+    a `close()` method (the recorder: finalise the bag) has it called before the teardown's
+    deadline starts. The rest of the teardown is bounded (see :class:`Teardown`).
     """
     stop = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    node = None
+    node, status = None, EXIT_OK
     try:
         node = make_node()
         spin(node, until=None if done is None else (lambda: done(node)), stop=stop,
@@ -178,11 +240,20 @@ def run_node(make_node: Callable[[], object], name: str, args=None,
         pass
     except (ParameterError, FileExistsError) as exc:
         print(f'{name}: error: {exc}', file=sys.stderr)
-        return EXIT_BAD_PARAMETER
-    finally:
-        for sig in STOP_SIGNALS:   # a late second signal must not interrupt the clean-up
-            signal.signal(sig, signal.SIG_IGN)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return EXIT_OK
+        status = EXIT_BAD_PARAMETER
+    except Exception:
+        traceback.print_exc()
+        status = EXIT_ERROR
+    for sig in STOP_SIGNALS:   # a late second signal must not interrupt the clean-up
+        signal.signal(sig, signal.SIG_IGN)
+    if node is not None and hasattr(node, 'close'):
+        try:
+            node.close()
+        except Exception:
+            traceback.print_exc()
+            status = EXIT_ERROR
+    teardown = Teardown(name, status, TEARDOWN_LIMIT_S)
+    if node is not None:
+        teardown.run('destroy_node', node.destroy_node)
+    teardown.run('rclpy shutdown', rclpy.try_shutdown)
+    teardown.exit()
