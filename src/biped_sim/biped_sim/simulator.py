@@ -240,6 +240,18 @@ class BipedSim:
         """JOINT_NAMES, the order of every length-10 array."""
         return JOINT_NAMES
 
+    def joint_inertias(self) -> np.ndarray:
+        """Each joint's own inertia [kg m^2] in the current pose, JOINT_NAMES order.
+
+        The diagonal of the joint-space mass matrix: the inertia a joint's motor turns when
+        the other joints are held and the foot is off the ground (a swing leg; on the ground
+        the motor also moves the body). With a command delay, a PD gain is bounded by it: the
+        loop's natural frequency sqrt(kp / I) must stay well below 1 / delay.
+        """
+        mass_matrix = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, self.data, mass_matrix)
+        return mass_matrix.diagonal()[6:6 + JOINT_COUNT].copy()
+
     def reset(self):
         """Back to the home keyframe (or initial_pose), at rest, time_ns = 0, no push."""
         model = self.model

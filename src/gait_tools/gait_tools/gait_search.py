@@ -34,6 +34,7 @@ import argparse
 import copy
 import dataclasses
 import datetime
+import functools
 import math
 import multiprocessing
 import os
@@ -50,6 +51,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from biped_sim.simulator import JOINT_NAMES, BipedSim
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 
@@ -60,11 +62,12 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 9
+SEARCH_SPACE_VERSION = 10
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
-gains allowed (with 5 ms of latency only low gains stand)."""
+gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD searched as the
+natural frequency and damping ratio it gives the joint's inertia (pd_gains)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -135,22 +138,26 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('feedback_knee_position_gain', 0.0, 2.0, False, 'K_kp (eq. 5.9). Thesis 0.5.'),
     SearchParameter('feedback_knee_velocity_gain', 0.0, 0.3, False,
                     'K_kd [s] (eq. 5.9). Thesis 0.5.'),
-    # --- local controllers, eq. 5.4-5.5 and 5.10 (Table 5.3); log ranges around the thesis
-    # values. The lateral PD (eq. 5.13-5.14) stays at Table 5.3: the search is sagittal.
-    SearchParameter('hip_kp', 3.0, 400.0, True,
-                    'k_ph [N m/rad] (eq. 5.4). 10 N m saturation: above ~300 it is bang-bang. '
-                    'Thesis 300. From v9 down to 3: of 40 random gain sets only ones near hip 4, '
-                    'knee 9, ankle 3 N m/rad stood 5 s with 5 ms of command latency.'),
-    SearchParameter('hip_kd', 0.3, 15.0, True, 'k_dh [N m s/rad]. Thesis 10.'),
-    SearchParameter('knee_kp', 2.0, 200.0, True,
-                    'k_pk [N m/rad] (eq. 5.5). Must carry ~0.5 N m of weight at a bent knee. '
-                    'Thesis 20. The default\'s 147 on a ~0.006 kg m^2 shank leaves no phase '
-                    'margin for a delay (v9: from 2).'),
-    SearchParameter('knee_kd', 0.1, 8.0, True, 'k_dk [N m s/rad]. Thesis 0.5.'),
-    SearchParameter('ankle_kp', 1.0, 100.0, True,
-                    'k_p1 [N m/rad] (eq. 5.10), level-foot PD. Thesis 50.'),
-    SearchParameter('ankle_kd', 0.01, 5.0, True,
-                    'k_d1 [N m s/rad]; a first study (from 0.05) ran to its bottom. Thesis 1.'),
+    # --- local controllers, eq. 5.4-5.5, 5.10, 5.13-5.14 (Table 5.3). Each joint PD is
+    # searched as the natural frequency and damping ratio it gives the joint's own inertia
+    # I (a swing leg's, biped_sim's joint_inertias at the home pose): kp = I w^2,
+    # kd = 2 zeta I w (pd_gains). A command delay d bounds w (the loop is unstable once w d
+    # nears the PD's phase lead, about 1 rad); searched as kp and kd (v9), most points were
+    # far under- or over-damped, and only gains near w 40-50 rad/s stood 5 ms of latency.
+    *(param for prefix, (joint_text, thesis) in (
+        ('hip', ('hip pitch (eq. 5.4), I ~ 0.020 kg m^2', 'Table 5.3: kp 300, kd 10')),
+        ('knee', ('knee (eq. 5.5), I ~ 0.0074 kg m^2', 'Table 5.3: kp 20, kd 0.5')),
+        ('ankle', ('ankle pitch, joint line of eq. 5.10, I ~ 0.0010 kg m^2',
+                   'Table 5.3: kp 50, kd 1')),
+        ('hip_roll', ('hip roll (eq. 5.14), I ~ 0.020 kg m^2', 'Table 5.3: kp 100, kd 1')),
+        ('ankle_roll', ('ankle roll (eq. 5.13), I ~ 0.0010 kg m^2',
+                        'Table 5.3: kp 200, kd 2'))) for param in (
+        SearchParameter(f'{prefix}_bandwidth', 10.0, 100.0, True,
+                        f'natural frequency w [rad/s] of the {joint_text}: kp = I w^2. '
+                        f'10 rad/s is a 1.6 Hz joint, about the gait\'s rhythm; 100 leaves '
+                        f'no margin for 5 ms of delay. {thesis}.'),
+        SearchParameter(f'{prefix}_damping_ratio', 0.3, 2.0, True,
+                        f'damping ratio zeta of the {joint_text}: kd = 2 zeta I w.'))),
     SearchParameter('ankle_trunk_kp', 0.0, 60.0, False,
                     'k_p2 [N m/rad] (eq. 5.10) trunk-pitch term; gravity\'s toppling '
                     'stiffness is ~5.5 N m/rad, the 5 N m ankle saturation caps it. Thesis 25.'),
@@ -172,15 +179,6 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
                     'knee target shift towards flexion per rad of upslope (see the hip gain); '
                     '0 is the thesis. Added in search space v6.'),
-    SearchParameter('hip_roll_kp', 2.0, 200.0, True,
-                    'k_p [N m/rad] of the hip roll PD (eq. 5.14). Table 5.3: 100. Searched from '
-                    'v9: with a delay the lateral loop falls first.'),
-    SearchParameter('hip_roll_kd', 0.05, 5.0, True,
-                    'k_d [N m s/rad] of the hip roll PD (eq. 5.14). Table 5.3: 1.'),
-    SearchParameter('ankle_roll_kp', 1.0, 300.0, True,
-                    'k_p [N m/rad] of the ankle roll PD (eq. 5.13). Table 5.3: 200.'),
-    SearchParameter('ankle_roll_kd', 0.02, 5.0, True,
-                    'k_d [N m s/rad] of the ankle roll PD (eq. 5.13). Table 5.3: 2.'),
     SearchParameter('heading_gain', 0.0, 0.5, False,
                     'hip target offsets per rad of heading error (posture_controller.laws'
                     '.heading_hip_offsets); 0 lets the heading drift, as in the thesis. A v6 '
@@ -202,11 +200,61 @@ adaptation is not bounded), u0 = 1 (see SEARCH_SPACE), the thesis' network (no k
 _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_hip',
                'output_offset_knee', 'feedback_hip_position_gain', 'feedback_hip_velocity_gain',
                'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
-_CONTROLLER_DIRECT = ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp', 'ankle_kd',
-                      'ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
+_CONTROLLER_DIRECT = ('ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
                       'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
-                      'heading_gain', 'hip_roll_kp', 'hip_roll_kd', 'ankle_roll_kp',
-                      'ankle_roll_kd')
+                      'heading_gain')
+PD_JOINTS = {'hip': 'l_hip_pitch', 'knee': 'l_knee', 'ankle': 'l_ankle_pitch',
+             'hip_roll': 'l_hip_roll', 'ankle_roll': 'l_ankle_roll'}
+"""The controller's joint PDs ({prefix}_kp, {prefix}_kd, N m/rad and N m s/rad) and the joint
+whose inertia scales each (both legs are alike)."""
+_PD_SEARCHED = tuple(f'{prefix}_{kind}' for prefix in PD_JOINTS
+                     for kind in ('bandwidth', 'damping_ratio'))
+_PD_GAINS = tuple(f'{prefix}_{kind}' for prefix in PD_JOINTS for kind in ('kp', 'kd'))
+
+
+@functools.cache
+def pd_inertias() -> dict[str, float]:
+    """The inertia [kg m^2] each PD's joint turns at the home pose with the foot in the air
+    (biped_sim.simulator.BipedSim.joint_inertias), by PD prefix."""
+    sim = BipedSim()
+    sim.reset()
+    inertia = sim.joint_inertias()
+    return {prefix: float(inertia[JOINT_NAMES.index(joint)])
+            for prefix, joint in PD_JOINTS.items()}
+
+
+def pd_gains(values: Mapping[str, float]) -> dict[str, float]:
+    """The PD gains of the search point's bandwidths w and damping ratios zeta:
+    kp = I w^2, kd = 2 zeta I w (I from pd_inertias); PDs the point lacks are left out."""
+    gains = {}
+    for prefix, inertia in pd_inertias().items():
+        if f'{prefix}_bandwidth' in values:
+            w = float(values[f'{prefix}_bandwidth'])
+            gains[f'{prefix}_kp'] = inertia * w * w
+            gains[f'{prefix}_kd'] = 2.0 * float(values[f'{prefix}_damping_ratio']) * inertia * w
+    return gains
+
+
+def pd_point(gains: Mapping[str, float]) -> dict[str, float]:
+    """The inverse of pd_gains: w = sqrt(kp / I), zeta = kd / (2 sqrt(kp I)), for the PDs
+    whose kp (> 0) and kd `gains` has."""
+    point = {}
+    for prefix, inertia in pd_inertias().items():
+        kp, kd = gains.get(f'{prefix}_kp'), gains.get(f'{prefix}_kd')
+        if kp is not None and kd is not None and float(kp) > 0:
+            point[f'{prefix}_bandwidth'] = math.sqrt(float(kp) / inertia)
+            point[f'{prefix}_damping_ratio'] = float(kd) / (2.0 * math.sqrt(float(kp) * inertia))
+    return point
+
+
+def controller_from_search_point(values: Mapping[str, float]) -> dict[str, float]:
+    """The posture_controller_node parameters of a search point: the directly searched ones
+    and the PD gains (pd_gains). A trial of an older search space that searched kp and kd
+    directly gives them as they are; a key the point lacks keeps the base preset's value."""
+    controller = {name: float(values[name]) for name in _CONTROLLER_DIRECT + _PD_GAINS
+                  if name in values}
+    controller.update(pd_gains(values))
+    return controller
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures the network shape's frequency and amplitudes."""
@@ -292,7 +340,7 @@ def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], 
     parameter ranges.
     """
     missing = [p.name for p in SEARCH_SPACE if p.name not in values
-               and p.name not in _CONTROLLER_DIRECT]
+               and p.name not in _CONTROLLER_DIRECT + _PD_SEARCHED]
     if missing:
         raise ValueError(f'search point lacks {missing}')
     cpg, ratio, probe = _probe_shape(values)
@@ -335,6 +383,7 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     for name in _CONTROLLER_DIRECT:
         if name in controller:
             point[name] = float(controller[name])
+    point.update(pd_point(controller))
     return {p.name: min(max(point[p.name], p.low), p.high) for p in SEARCH_SPACE
             if p.name in point}
 
@@ -342,14 +391,11 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
 def preset_overrides(values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
     """Node parameters {node: {name: value}} of one point of SEARCH_SPACE (trial params).
 
-    See cpg_from_search_point for the CPG; the controller gains are taken as they are.
+    See cpg_from_search_point for the CPG, controller_from_search_point for the controller.
     Raises NotOscillating for a point whose CPG cannot oscillate.
     """
     cpg, _ = cpg_from_search_point(values)
-    # A controller key absent from `values` (a trial of an older search space that did not
-    # search it) keeps the base preset's value.
-    controller = {name: float(values[name]) for name in _CONTROLLER_DIRECT if name in values}
-    return {CPG: cpg, CONTROLLER: controller}
+    return {CPG: cpg, CONTROLLER: controller_from_search_point(values)}
 
 
 def apply_overrides(base: Mapping[str, Mapping[str, Any]],
@@ -591,8 +637,8 @@ class Objective:
             trial.set_user_attr('not_oscillating', str(exc))
             return NOT_OSCILLATING_SCORE
         trial.set_user_attr('probe', probe)
-        controller = {name: values[name] for name in _CONTROLLER_DIRECT}
-        preset = apply_overrides(self.base, {CPG: cpg, CONTROLLER: controller})
+        preset = apply_overrides(self.base, {CPG: cpg,
+                                             CONTROLLER: controller_from_search_point(values)})
         result = evaluate_preset(preset, self.scenarios, self.duration_s)
         trial.set_user_attr('rollouts', result['rollouts'])
         return result['score']
@@ -725,8 +771,9 @@ def run_worker(job: WorkerJob) -> int:
 def warm_start_points(storage, study_name: str, count: int) -> list[dict[str, float]]:
     """The `count` best complete trials of another study as points of SEARCH_SPACE.
 
-    Values are clipped into the current ranges; parameters the other study lacks are left to
-    the sampler. Raises KeyError when there is no such study.
+    Values are clipped into the current ranges; PD gains searched as kp and kd (before v10)
+    are converted (pd_point); parameters the other study lacks are left to the sampler. Raises
+    KeyError when there is no such study.
     """
     import optuna
     study = optuna.load_study(study_name=study_name, storage=storage)
@@ -735,8 +782,9 @@ def warm_start_points(storage, study_name: str, count: int) -> list[dict[str, fl
                       key=lambda t: t.value, reverse=True)[:max(count, 0)]
     points = []
     for trial in complete:
-        points.append({p.name: min(max(float(trial.params[p.name]), p.low), p.high)
-                       for p in SEARCH_SPACE if p.name in trial.params})
+        params = {**pd_point(trial.params), **trial.params}
+        points.append({p.name: min(max(float(params[p.name]), p.low), p.high)
+                       for p in SEARCH_SPACE if p.name in params})
     return points
 
 

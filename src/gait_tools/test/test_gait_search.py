@@ -17,8 +17,8 @@ from cpg_generator.factory import create_cpg
 from gait_tools import gait_eval, gait_search
 from gait_tools.gait_search import (FALL_SCORE, SCENARIOS, SEARCH_SPACE, NotOscillating,
                                     apply_overrides, cpg_from_search_point, preset_overrides,
-                                    preset_text, random_world, rollout_score,
-                                    search_point_from_preset, trial_score)
+                                    pd_gains, pd_inertias, pd_point, preset_text, random_world,
+                                    rollout_score, search_point_from_preset, trial_score)
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -86,6 +86,22 @@ def test_search_point_sets_the_isolated_frequency_and_amplitudes():
     assert 0.5 * (tail[:, 1].max() - tail[:, 1].min()) == pytest.approx(0.2, rel=0.03)
 
 
+def test_pd_gains_give_each_joint_the_searched_natural_frequency_and_damping():
+    inertia = pd_inertias()
+    assert inertia['knee'] == pytest.approx(0.00745, rel=0.01)   # shank and foot about the knee
+    assert inertia['hip'] > inertia['knee'] > inertia['ankle'] > 0
+    point = dict(MIDDLE, knee_bandwidth=40.0, knee_damping_ratio=0.7)
+    gains = pd_gains(point)
+    assert gains['knee_kp'] == pytest.approx(inertia['knee'] * 40.0 ** 2)
+    assert gains['knee_kd'] == pytest.approx(2 * 0.7 * inertia['knee'] * 40.0)
+    back = pd_point(gains)
+    for name, value in back.items():
+        assert value == pytest.approx(point[name]), name
+    # a preset's gains map back to the same point (inside the ranges)
+    preset = apply_overrides(load_preset('thesis'), preset_overrides(point))
+    assert search_point_from_preset(preset)['knee_bandwidth'] == pytest.approx(40.0)
+
+
 def test_a_settling_network_is_rejected():
     # strong hip/knee coupling on top of w_ef near its upper bound: the network settles
     point = dict(MIDDLE, adaptation_gain=1.5, w_extensor_flexor_fraction=0.6, w_hip_knee=2.5)
@@ -100,8 +116,9 @@ def test_preset_text_reads_back_and_keeps_the_base():
     document = yaml.safe_load(text)
     expected = apply_overrides(base, preset_overrides(MIDDLE))
     assert {n: s['ros__parameters'] for n, s in document.items()} == expected
-    # searched keys are the point's (the lateral gains too, from v9); the rest stay the base's
-    assert expected['posture_controller_node']['hip_roll_kp'] == MIDDLE['hip_roll_kp']
+    # searched keys are the point's (the PD gains from its bandwidths); the rest stay the base's
+    assert expected['posture_controller_node']['hip_roll_kp'] == \
+        pytest.approx(pd_gains(MIDDLE)['hip_roll_kp'])
     for node, section in base.items():
         for name, value in section.items():
             if name not in preset_overrides(MIDDLE).get(node, {}):
@@ -241,8 +258,9 @@ def test_a_signal_stops_the_search_and_records_the_run(tmp_path, signum, jobs, i
 
 
 def test_the_search_point_of_a_preset_maps_back_to_the_preset():
-    # the warm start from a preset (--warm-start-preset) inverts cpg_from_search_point
-    preset = load_preset('default')
+    # the warm start from a preset (--warm-start-preset) inverts cpg_from_search_point and
+    # pd_gains (for gains inside the searched ranges; the default's stiff knee is not)
+    preset = apply_overrides(load_preset('default'), {'posture_controller_node': pd_gains(MIDDLE)})
     point = search_point_from_preset(preset)
     cpg_values, _ = cpg_from_search_point(point)
     for name, value in cpg_values.items():
