@@ -62,12 +62,13 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 10
+SEARCH_SPACE_VERSION = 11
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
 gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD searched as the
-natural frequency and damping ratio it gives the joint's inertia (pd_gains)."""
+natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11: steadiness
+weighs as much as speed, and moving without counted steps is no walk (rollout_score)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -503,11 +504,11 @@ the corners of a real robot's timing and model error, and four worlds drawn from
 range (random_world). The nominal slopes keep the thesis' envelope in the objective: without
 them the robust rollouts favour small, fast steps that fall on the V."""
 GATE_SCENARIO = 'level'
-"""Run first. When the robot falls there or does not walk (mean speed below GATE_SPEED_MPS),
-the other rollouts are not run and are assumed to fail at once (they score FALL_SCORE): a
-pattern that does not walk on level ground is not worth the harder tracks' time, and must not
-score better than one that walks there and fails elsewhere (with the gate's own score for the
-skipped rollouts, a search under hard timing settled on standing still)."""
+"""Run first. When the robot falls there or does not walk (rollout_score below 0: too slow or
+no counted steps), the other rollouts are not run and are assumed to fail at once (they score
+FALL_SCORE): a pattern that does not walk on level ground is not worth the harder tracks'
+time, and must not score better than one that walks there and fails elsewhere (with the gate's
+own score for the skipped rollouts, a search under hard timing settled on standing still)."""
 GATE_SPEED_MPS = 0.025
 
 TARGET_SPEED_MPS = 0.15
@@ -515,9 +516,12 @@ TARGET_SPEED_MPS = 0.15
 BONUS_SPEED_MPS = 0.10
 """Speed above the target earns a bonus up to TARGET + BONUS (0.25 m/s), then nothing more."""
 SPEED_WEIGHT = 2.0
-"""Weight of reaching the target speed in a rollout's score (steadiness has weight 1)."""
+"""Weight of reaching the target speed in a rollout's score."""
+STEADY_WEIGHT = 2.0
+"""Weight of a steady stride (v10 and before: 1; the searches then settled on fast, irregular
+shuffles, stride CV 0.3-0.8 at 4-8 Hz, over the steady limit cycle of the default)."""
 STEADY_CV = 0.10
-"""stride_cv at which the steadiness term reaches 0 (the target is < 0.05: term 0.5)."""
+"""stride_cv at which the steadiness term reaches 0 (the target is < 0.05: half the term)."""
 FALL_SCORE = -2.0
 """Score of a fall at t = 0; a fall at time t scores FALL_SCORE + t / T + 0.5 progress, at most
 -0.5, below any rollout without a fall (>= 0)."""
@@ -528,15 +532,15 @@ NOT_OSCILLATING_SCORE = -3.0
 def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     """Score of one rollout (higher is better) from its gait_eval summary.
 
-    No fall:   2 p + 0.5 min(max(v - v_t, 0) / v_b, 1) + p (1 - min(stride_cv / STEADY_CV, 1)),
-               p = clip(v / v_t, 0, 1); the steadiness term needs stride_cv (>= 5 strides
-               after step 3; 0 without), and counts only as far as the robot walks (p), so
-               stepping in place earns nothing. Reaching the target speed is worth twice a
-               perfectly steady stride (a first study with weight 1 settled on steady
-               0.07 m/s shuffles).                                        in [0, 3.5]
+    Walking: 2 p + 0.5 min(max(v - v_t, 0) / v_b, 1) + 2 p (1 - min(stride_cv / STEADY_CV, 1)),
+             p = clip(v / v_t, 0, 1); steadiness counts only as far as the robot walks (p),
+             so stepping in place earns nothing. Speed and steadiness weigh the same
+             (SPEED_WEIGHT, STEADY_WEIGHT).                                 in [0, 4.5]
     Fall at t: FALL_SCORE + t / T + 0.5 clip(d / (v_t T), 0, 1)          in [-2, -0.5]
-    No walk (no fall, v < GATE_SPEED_MPS): scored as a fall at T, about -1: standing still is
-    a failure of a walking controller, or a search under hard timing settles on standing.
+    No walk: scored as a fall at T (about -1): no fall but a mean speed below GATE_SPEED_MPS
+    (standing still is a failure of a walking controller, or a search under hard timing
+    settles on standing), or no stride_cv (fewer than 5 strides after step 3: the feet
+    shuffle without leaving the ground long enough to count as steps, GaitMonitor).
 
     v = mean forward speed, d = distance, v_t = TARGET_SPEED_MPS, v_b = BONUS_SPEED_MPS,
     T = rollout duration. Every fall scores below every run without one; among falls, later
@@ -544,7 +548,8 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     """
     distance = float(result['distance_m'])
     speed = float(result['mean_speed_mps'] or 0.0)
-    if result['fell'] or speed < GATE_SPEED_MPS:
+    cv = result['stride_cv']
+    if result['fell'] or speed < GATE_SPEED_MPS or cv is None:
         survived = (min(float(result['fall_time_s'] or 0.0) / duration_s, 1.0) if result['fell']
                     else 1.0)
         progress = min(max(distance / (TARGET_SPEED_MPS * duration_s), 0.0), 1.0)
@@ -552,9 +557,7 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     progress = min(max(speed / TARGET_SPEED_MPS, 0.0), 1.0)
     score = SPEED_WEIGHT * progress
     score += 0.5 * min(max(speed - TARGET_SPEED_MPS, 0.0) / BONUS_SPEED_MPS, 1.0)
-    cv = result['stride_cv']
-    if cv is not None:
-        score += progress * (1.0 - min(cv / STEADY_CV, 1.0))
+    score += STEADY_WEIGHT * progress * (1.0 - min(cv / STEADY_CV, 1.0))
     return score
 
 
@@ -606,8 +609,7 @@ def evaluate_preset(preset: Mapping[str, Mapping[str, Any]], scenarios: Sequence
         score = rollout_score(result, duration)
         scores.append(score)
         rollouts[scenario.name] = _rollout_figures(result, score)
-        if (gate and scenario.name == GATE_SCENARIO
-                and (result['fell'] or result['mean_speed_mps'] < GATE_SPEED_MPS)):
+        if gate and scenario.name == GATE_SCENARIO and score < 0.0:   # fell or did not walk
             gate_score = FALL_SCORE
     return {'score': trial_score(scores), 'rollouts': rollouts}
 

@@ -51,6 +51,13 @@ def test_rollout_score_ranks_falls_and_standing_below_any_walk():
     assert standing == pytest.approx(FALL_SCORE + 1.0)
     # stepping in place earns no steadiness
     assert rollout_score(_result(False, 0.0, 10.0, cv=0.0), 10.0) == standing
+    # moving without counted steps (no stride_cv: a shuffle) is no walk either
+    assert rollout_score(_result(False, 2.0, 10.0), 10.0) < 0.0
+    # a steady stride is worth as much as the target speed: a steady walk at the target beats
+    # an irregular one faster than it
+    steady_target = rollout_score(_result(False, 1.5, 10.0, cv=0.0), 10.0)
+    irregular_fast = rollout_score(_result(False, 2.5, 10.0, cv=0.3), 10.0)
+    assert steady_target == pytest.approx(4.0) and irregular_fast == pytest.approx(2.5)
 
 
 def test_trial_score_weighs_the_worst_quarter_as_much_as_the_mean():
