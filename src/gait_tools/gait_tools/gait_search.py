@@ -487,6 +487,10 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
              model=ModelError(imu_noise_rad=0.01)),
     Scenario('push_forward_latency2', TerrainSpec(), Push(5.0, 0.3, 'forward'),
              timing=LoopTiming(latency_s=0.002, jitter_s=0.001)),
+    Scenario('level_5ms_latency1', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.001)),
+    Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
+             model=ModelError(friction=1.0)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
@@ -617,22 +621,28 @@ def evaluate_preset(preset: Mapping[str, Mapping[str, Any]], scenarios: Sequence
 # ---------------------------------------------------------------------------------- optuna
 
 
-def suggest(trial) -> dict[str, float]:
-    """Sample one point of SEARCH_SPACE from an optuna trial."""
-    return {p.name: trial.suggest_float(p.name, p.low, p.high, log=p.log) for p in SEARCH_SPACE}
+def suggest(trial, fixed: Mapping[str, float] | None = None) -> dict[str, float]:
+    """Sample one point of SEARCH_SPACE from an optuna trial; the names in `fixed` keep their
+    value there (a one-value range, so the trial's params hold the whole point)."""
+    fixed = fixed or {}
+    return {p.name: (trial.suggest_float(p.name, fixed[p.name], fixed[p.name])
+                     if p.name in fixed else
+                     trial.suggest_float(p.name, p.low, p.high, log=p.log))
+            for p in SEARCH_SPACE}
 
 
 class Objective:
     """Picklable optuna objective: base preset + a search point, scored by evaluate_preset."""
 
     def __init__(self, base: Mapping[str, Mapping[str, Any]], scenario_names: Sequence[str],
-                 duration_s: float):
+                 duration_s: float, fixed: Mapping[str, float] | None = None):
         self.base = base
+        self.fixed = dict(fixed or {})
         self.scenarios = [SCENARIOS[name].with_duration(duration_s) for name in scenario_names]
         self.duration_s = duration_s
 
     def __call__(self, trial) -> float:
-        values = suggest(trial)
+        values = suggest(trial, self.fixed)
         try:
             cpg, probe = cpg_from_search_point(values)
         except NotOscillating as exc:
@@ -728,6 +738,7 @@ class WorkerJob:
     duration_s: float
     started: float
     quiet: bool
+    fixed: dict
 
 
 def _progress_callback(job: WorkerJob):
@@ -765,7 +776,8 @@ def run_worker(job: WorkerJob) -> int:
             return 0
     if job.trials <= 0:
         return 0
-    study.optimize(Objective(job.base, job.scenarios, job.duration_s), n_trials=job.trials,
+    study.optimize(Objective(job.base, job.scenarios, job.duration_s, job.fixed),
+                   n_trials=job.trials,
                    timeout=timeout, callbacks=[_progress_callback(job)])
     return 0
 
@@ -953,6 +965,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--warm-start-preset', default=None, metavar='PRESET',
                         help='a new study first tries the search point of this preset (name '
                         'or file; search_point_from_preset), e.g. the current default')
+    parser.add_argument('--search-only', default=None, metavar='NAME,NAME,...',
+                        help='search only these parameters of SEARCH_SPACE; a new study holds '
+                        'the others at the point of --warm-start-preset (e.g. new gains for '
+                        "the default's rhythm)")
     parser.add_argument('--out', default=None, help='write the best trial as this preset')
     parser.add_argument('--trial', type=int, default=None, metavar='N',
                         help='with --out: write trial N instead of the best (e.g. one chosen on '
@@ -995,9 +1011,11 @@ def _settle_settings(args, scenarios: list[str] | None, stored: Mapping[str, Any
     study (scores under other rollouts or another search space would not compare).
     """
     asked = {'search_space_version': SEARCH_SPACE_VERSION, 'base': args.base,
-             'scenarios': scenarios, 'duration_s': args.duration}
+             'scenarios': scenarios, 'duration_s': args.duration,
+             'search_only': (None if args.search_only is None
+                             else sorted(args.search_only.split(',')))}
     defaults = {'base': DEFAULT_BASE, 'scenarios': list(DEFAULT_SCENARIOS),
-                'duration_s': DEFAULT_DURATION_S}
+                'duration_s': DEFAULT_DURATION_S, 'search_only': None}
     settings, conflicts = {}, []
     for key, value in asked.items():
         if value is None:
@@ -1045,6 +1063,23 @@ def main(argv=None) -> int:
         print(f'gait_search: error: --base {args.base}: the search is over the Matsuoka CPG',
               file=sys.stderr)
         return 2
+    fixed = dict(study.user_attrs.get('fixed', {}))
+    if settings['search_only'] and not fixed:
+        unknown = sorted(set(settings['search_only']) - set(SEARCH_SPACE_BY_NAME))
+        if unknown or not args.warm_start_preset or len(study.trials):
+            print('gait_search: error: --search-only needs a new study, names of the search '
+                  f'space (unknown: {unknown}) and --warm-start-preset for the others',
+                  file=sys.stderr)
+            return 2
+        try:
+            point = search_point_from_preset(load_preset(args.warm_start_preset))
+        except (ValueError, KeyError, FileNotFoundError) as exc:
+            print(f'gait_search: error: --warm-start-preset {args.warm_start_preset}: {exc}',
+                  file=sys.stderr)
+            return 2
+        fixed = {name: value for name, value in point.items()
+                 if name not in settings['search_only']}
+        study.set_user_attr('fixed', fixed)
     for key, value in settings.items():
         study.set_user_attr(key, value)
     done_before = len(study.trials)
@@ -1056,12 +1091,13 @@ def main(argv=None) -> int:
                   f'{args.storage}', file=sys.stderr)
             return 2
         for point in points:
-            study.enqueue_trial(point)
+            study.enqueue_trial({**point, **fixed})
         print(f'gait_search: warm start: {len(points)} points of study {args.warm_start!r} '
               'queued', file=sys.stderr)
     if args.warm_start_preset and done_before == 0 and args.trials > 0:
         try:
-            study.enqueue_trial(search_point_from_preset(load_preset(args.warm_start_preset)))
+            study.enqueue_trial({**search_point_from_preset(load_preset(args.warm_start_preset)),
+                                 **fixed})
         except (ValueError, KeyError) as exc:
             print(f'gait_search: error: --warm-start-preset {args.warm_start_preset}: {exc}',
                   file=sys.stderr)
@@ -1077,7 +1113,7 @@ def main(argv=None) -> int:
               file=sys.stderr, flush=True)
         jobs = [WorkerJob(k, args.storage, args.study, args.sampler, args.seed,
                           args.startup_trials, n, args.timeout, base, tuple(scenarios),
-                          args.duration, started, args.quiet)
+                          args.duration, started, args.quiet, fixed)
                 for k, n in enumerate(split_trials(args.trials, args.jobs)) if n > 0]
         stop = _StopSignals()
         try:

@@ -289,3 +289,23 @@ def test_random_worlds_are_fixed_and_within_the_ranges():
         assert 0.5 <= world.model.friction <= 1.0 and world.model.imu_noise_rad <= 0.01
     assert len({random_world(k).timing for k in range(6)}) == 6
 
+
+
+def test_search_only_holds_the_other_parameters_at_the_presets_point(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    searched = ['knee_bandwidth', 'knee_damping_ratio']
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'only',
+                                    '--search-only', ','.join(searched),
+                                    '--warm-start-preset', 'default']) == 0
+    point = search_point_from_preset(load_preset('default'))
+    trials = optuna.load_study(study_name='only', storage=storage).trials
+    assert len(trials) == 3
+    for trial in trials:
+        for name, value in trial.params.items():
+            if name not in searched:
+                assert value == pytest.approx(point[name]), name
+    assert len({trial.params['knee_bandwidth'] for trial in trials}) > 1
+    # --search-only needs the preset whose point holds the rest
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'only2',
+                                    '--search-only', 'knee_bandwidth']) == 2
