@@ -12,16 +12,20 @@ Modes (parameter `mode`):
   t + control_period. Nothing else paces it, so it runs as fast as the graph allows and two
   runs give the same messages. If no command comes within `sync_timeout` (wall clock), it
   warns (throttled) and publishes tick t again, so a restarted controller picks the run up.
-- realtime: steps at wall-clock pace and holds the last command; a command older than
-  `command_timeout` is replaced by zero torque (warned), as a robot's safety layer would. Its
-  inputs keep the newest message only (node_support.qos). The run totals give the periods
-  stepped without a fresh command and the command latency (state published to command
-  received, p50/p99).
+- realtime: steps at wall-clock pace. A command acts from the moment it arrives, as on a
+  robot: the wall time since the newest state was published, on the 0.5 ms physics grid (a
+  period's physics is computed at its end, so a command that arrives within it acts from
+  then on); the graph's own latency therefore acts on the robot. The newest command is held;
+  one older than `command_timeout` is replaced by zero torque (warned), as a robot's safety
+  layer would. Its inputs keep the newest message only (node_support.qos). The run totals give
+  the periods stepped without a fresh command and the command latency (state published to
+  command received, p50/p99).
 
 In both modes each command goes down a command link (biped_sim.command_link, the harness's
-too): with `command_delay_periods` N it acts N control periods after the state it answers, the
-previous command held until then (zero torque before the first), a robot's latency, so a sync
-run with N equals gait_eval with --latency-ms N x the period.
+too): with `command_delay_periods` N it acts N control periods after the state it answers
+(sync) or after it arrived (realtime), the previous command held until then (zero torque
+before the first), a robot's latency, so a sync run with N equals gait_eval with --latency-ms
+N x the period.
 
 In both modes stepping starts once every topic in `wait_for_topics` (`/topic` or `/topic:N`)
 is connected (by default /joint_states and /effort_controller/commands: a controller is
@@ -346,7 +350,8 @@ class BipedSimNode(Node):
                                       int(round(self.p['push_duration'] * 1e9)))
         sim = self.sim
         start_ns = sim.time_ns
-        self._link.send(start_ns, self._torques)
+        if self.mode == 'sync':   # realtime: each command was sent when it arrived
+            self._link.send(start_ns, self._torques)
         try:
             for steps, torques in self._link.hold(start_ns, start_ns + self.control_ns):
                 sim.step(torques, steps)
@@ -385,6 +390,10 @@ class BipedSimNode(Node):
         self._torques[:] = values
         self._have_command = True
         now = time.monotonic()
+        if self.mode == 'realtime':
+            # it acts from its arrival: the newest state's sim time plus the wall time since
+            since = now - self._last_publish_wall if self._started else 0.0
+            self._link.send(self.sim.time_ns + int(since * 1e9), values)
         if self.mode == 'realtime' and self._started and now - self._last_publish_wall < 1.0:
             # command latency: from the newest state's publication to this command (a lower
             # bound for a command that answers an older state)
@@ -438,6 +447,7 @@ class BipedSimNode(Node):
                     self._log.warning('timeout', f'no command for more than '
                                       f'{self.command_timeout} s; applying zero torque')
                 self._torques[:] = 0.0
+                self._link.send(self.sim.time_ns, self._torques)
             missed = self._missed
             missed[0] += 1
             missed[1] += self._last_command_wall < self._last_publish_wall
