@@ -13,7 +13,7 @@ Prints one table:
     factor from the first step on, closed-loop ticks/s and the CPU % of each process; then the
     main job, the same with the recorder (scripts/walk): the same figures, start-up excluded,
     and the per-hop latency p50/p99 from the recorder's receive times;
- 4. realtime mode over 60 s, three nodes: achieved loop rate and the fraction of control
+ 4. realtime mode over 60 s at 1 ms, three nodes: achieved loop rate and the fraction of control
     periods stepped without a fresh command (the simulator counts them: no command came
     between its previous state and the step); then the main job, with the fraction from the
     bag (a command received by the recorder after the next state);
@@ -101,7 +101,7 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
+def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control_period=None):
     """scripts/walk into `out` (without the recorder unless `bag`); the CPU % of each node.
 
     CPU % over the stepping only: from the simulator's `graph ready; stepping` line to the last
@@ -112,7 +112,9 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True):
         env['NODE_SUPPORT_EXECUTOR'] = executor
     proc = subprocess.Popen([str(ROOT / 'scripts' / 'walk'), '--out', str(out), '--duration',
                              str(seconds), '--preset', preset, '--mode', mode,
-                             '--no-report' if bag else '--no-bag'],
+                             '--no-report' if bag else '--no-bag',
+                             *([] if control_period is None else
+                               ['--control-period', str(control_period)])],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             env=env)
     sim_log = Path(out) / 'logs' / 'biped_sim_node.log'
@@ -327,8 +329,10 @@ def main(argv=None) -> int:
             p50, p99 = timing[hop]
             row(f'   latency {hop.replace("_", " ")} p50 / p99 [us]', f'{p50:.0f} / {p99:.0f}')
         cpu_rows(row, cpu, timing)
+        # at 1 ms, not scripts/walk's realtime default of 5 ms: how far the graph is from a
+        # 1 kHz loop (bench/realtime_walk.py walks at the default)
         run_walk(Path(tmp) / 'rt_graph', args.realtime_seconds, args.preset, mode='realtime',
-                 executor=executor, bag=False)
+                 executor=executor, bag=False, control_period=0.001)
         rt = log_timing(Path(tmp) / 'rt_graph')
         row(f'4. realtime {args.realtime_seconds:g} s, three nodes: loop rate [ticks/s]',
             f"{rt['ticks_per_s']:,.0f}", '1000')
@@ -339,7 +343,7 @@ def main(argv=None) -> int:
             row('   command latency p50 / p99 [ms] (state published to command received)',
                 '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
-                 executor=executor)
+                 executor=executor, control_period=0.001)
         rt = bag_timing(Path(tmp) / 'rt' / 'bag')
         row('   the main job (recorder too): loop rate [ticks/s]', f"{rt['ticks_per_s']:,.0f}")
         row('   periods with a late command [%] (from the bag)',

@@ -138,6 +138,24 @@ def test_the_options_reach_the_shell_as_assignments():
     assert not Path('/tmp/walk-options-test').exists()   # checked, not created
 
 
+def _options(*argv):
+    import io
+    from contextlib import redirect_stdout
+    buffer = io.StringIO()
+    with redirect_stdout(buffer):
+        assert walk_options.main([*argv, '--runs-dir', '/tmp/walk-options-test']) == 0
+    return dict(line.split('=', 1) for line in buffer.getvalue().splitlines())
+
+
+def test_realtime_walks_at_a_5_ms_period_unless_told_otherwise():
+    # sync keeps the preset's period (empty: the simulator's parameter stands)
+    assert _options()['control_period'] == "''"
+    assert float(_options('--mode', 'realtime')['control_period']) == \
+        walk_options.REALTIME_CONTROL_PERIOD_S == 0.005
+    assert float(_options('--mode', 'realtime', '--control-period', '0.002')
+                 ['control_period']) == 0.002
+
+
 @pytest.mark.parametrize('seconds', [0.1, 1.0, 3.0])
 def test_a_short_walk_ends_with_the_whole_report(ros_env, tmp_path, seconds):
     # 1 s is a run whose stick diagram has 13 frames (one every 0.08 s): it crashed the report.

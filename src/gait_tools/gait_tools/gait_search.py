@@ -456,6 +456,8 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('slope_down_up', TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=0.6)),
     Scenario('slope_down_up_long', TerrainSpec('slope_down_up', slope_deg=10.0,
                                                 transition_m=1.5)),
+    Scenario('slope_down_up_40s', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                               transition_m=1.0), duration_s=40.0),
     Scenario('slope_up5', TerrainSpec('slope', slope_deg=5.0)),
     Scenario('slope_down5', TerrainSpec('slope', slope_deg=-5.0)),
     Scenario('slope_up10', TerrainSpec('slope', slope_deg=10.0)),
@@ -495,7 +497,9 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
 short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V
-at another phase of the gait, with more speed); bench/walking_envelope.py checks 1 and 2 m.
+at another phase of the gait, with more speed), slope_down_up_40s 1 m for 40 s whatever the
+search's duration (a slow downhill walker reaches the V after 20-25 s);
+bench/walking_envelope.py checks 1 and 2 m.
 The pushes come at different times so no phase of the gait is singled out."""
 
 DEFAULT_SCENARIOS = ('level', 'slope_down10', 'slope_up10', 'slope_down_up',

@@ -34,6 +34,11 @@ BAG_BYTES_PER_SIM_SECOND = 2.9e6
 MAX_DURATION_S = 1e6
 
 MODES = ('sync', 'realtime')
+#: The control period of a realtime walk unless --control-period says otherwise [s]: a 200 Hz
+#: loop, as many robots close. At 1 ms the graph cannot keep up on a 2-core machine (its sync
+#: run is 0.45-0.84 x real time, 0.29-0.62 x with the recorder, bench/perf.py); at 5 ms it
+#: runs 1.5-3.7 x, so every period gets its command.
+REALTIME_CONTROL_PERIOD_S = 0.005
 MAX_COMMAND_DELAY_PERIODS = 100
 
 # Which terrains read each terrain option; given for another terrain, it is refused.
@@ -87,7 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--control-period', dest='control_period', metavar='S',
                         type=number(*CONTROL_PERIOD_RANGE_S, 's'),
                         help="the simulator's control period [s], a multiple of the 0.5 ms "
-                        "physics step (default: the preset's, 0.001)")
+                        "physics step (default: the preset's, 0.001, in sync mode; "
+                        f'{REALTIME_CONTROL_PERIOD_S:g} in realtime mode)')
     parser.add_argument('--command-delay-periods', dest='command_delay_periods', metavar='N',
                         type=integer(0, MAX_COMMAND_DELAY_PERIODS), default=0,
                         help='each command acts N control periods after the state it answers '
@@ -172,6 +178,8 @@ def parse(argv: list[str]) -> dict:
         args.out = values['out'] = args.runs_dir / time.strftime('%Y%m%d-%H%M%S')
     del values['runs_dir']
     check_out(args.out, args.bag, args.duration)
+    if args.control_period is None and args.mode == 'realtime':
+        args.control_period = values['control_period'] = REALTIME_CONTROL_PERIOD_S
     if args.control_period is not None:
         problem = control_period_problem(args.control_period, PHYSICS_TIMESTEP_S)
         if problem:

@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""The realtime graph walking: repeated `scripts/walk --mode realtime` runs, with each executor.
+
+    source scripts/env.sh
+    python bench/realtime_walk.py [--runs 5] [--duration 60] [--control-period S]
+                                  [--executors single,events] [--preset NAME] [--no-bag]
+
+Each run is one `scripts/walk --mode realtime --no-report` (the recorder on unless --no-bag),
+the four nodes as separate processes pacing themselves by the wall clock; its command is
+printed. Per run the table gives whether the robot fell (and when), the distance and mean
+speed, the share of control periods the simulator stepped without a fresh command, and the
+command latency it measured (the newest state's publication to the command received,
+p50/p99). In realtime mode a command acts from its arrival (biped_sim_node), so that latency
+acts on the robot. Not a test: the figures depend on what else runs on the machine.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def one_run(out: Path, args, executor: str) -> dict:
+    command = [str(ROOT / 'scripts' / 'walk'), '--mode', 'realtime', '--duration',
+               f'{args.duration:g}', '--preset', args.preset, '--out', str(out), '--no-report']
+    if args.control_period is not None:
+        command += ['--control-period', f'{args.control_period:g}']
+    if args.no_bag:
+        command.append('--no-bag')
+    env = dict(os.environ, NODE_SUPPORT_EXECUTOR=executor)
+    proc = subprocess.run(command, capture_output=True, text=True, env=env)
+    text = proc.stdout + proc.stderr
+    log = out / 'logs' / 'biped_sim_node.log'
+    log_text = log.read_text() if log.exists() else ''
+    row = {'command': f'NODE_SUPPORT_EXECUTOR={executor} ' + ' '.join(command[1:]),
+           'status': proc.returncode}
+    fell = re.search(r'the robot fell at t = ([0-9.]+) s', text)
+    row['fall_s'] = float(fell.group(1)) if fell else None
+    end = re.findall(r'duration reached: t = ([0-9.]+) s, distance (-?[0-9.]+) m', log_text)
+    if end:
+        t, distance = (float(v) for v in end[-1])
+        row.update(distance_m=distance, speed_mps=distance / t)
+    stale = re.findall(r'([0-9]+) of ([0-9]+) control periods', log_text)
+    if stale:
+        late, periods = (int(v) for v in stale[-1])
+        row['stale'] = late / max(1, periods)
+    latency = re.findall(r'p50 ([0-9.]+) ms, p99 ([0-9.]+) ms', log_text)
+    if latency:
+        row['latency_ms'] = tuple(float(v) for v in latency[-1])
+    return row
+
+
+def _cell(row: dict) -> str:
+    if row['status'] != 0 or 'distance_m' not in row:
+        return f"| {row['executor']} | {row['run']} | exit {row['status']} | | | | |"
+    fell = 'no fall' if row['fall_s'] is None else f"fell at {row['fall_s']:.2f} s"
+    p50, p99 = row.get('latency_ms', (float('nan'), float('nan')))
+    return (f"| {row['executor']} | {row['run']} | {fell} | {row['distance_m']:+.2f} | "
+            f"{row['speed_mps']:+.3f} | {100 * row.get('stale', float('nan')):.1f} % | "
+            f'{p50:.2f} / {p99:.2f} |')
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--runs', type=int, default=5)
+    parser.add_argument('--duration', type=float, default=60.0)
+    parser.add_argument('--control-period', type=float, default=None)
+    parser.add_argument('--executors', default='single,events')
+    parser.add_argument('--preset', default='default')
+    parser.add_argument('--no-bag', action='store_true')
+    args = parser.parse_args(argv)
+    rows = []
+    print('| executor | run | result | distance [m] | speed [m/s] | periods without a fresh '
+          'command | command latency p50 / p99 [ms] |')
+    print('|---|---|---|---|---|---|---|')
+    with tempfile.TemporaryDirectory() as tmp:
+        for executor in args.executors.split(','):
+            for k in range(args.runs):
+                row = one_run(Path(tmp) / f'{executor}_{k}', args, executor)
+                row.update(executor=executor, run=k + 1)
+                rows.append(row)
+                print(_cell(row), flush=True)
+    for executor in args.executors.split(','):
+        mine = [r for r in rows if r['executor'] == executor and 'distance_m' in r]
+        falls = sum(r['fall_s'] is not None for r in mine)
+        speeds = [r['speed_mps'] for r in mine]
+        mean = sum(speeds) / len(speeds) if speeds else float('nan')
+        print(f'\n{executor}: {len(mine) - falls} of {args.runs} runs without a fall; mean '
+              f'speed {mean:.3f} m/s')
+    print('\ncommands:')
+    for row in rows[:1] + [r for r in rows if r['run'] == 1][1:]:
+        print(f"    {row['command']}")
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
