@@ -1,92 +1,69 @@
-# Preset found by gait_search (gait_tools.gait_search); written 2026-12-13 12:52 UTC by:
-#   gait_search --trials 0 --storage sqlite:////tmp/gs/search.db --study main8 --trial 6 --out
-#       src/cpg_generator/config/default.yaml --note 'trial 6 (a warm-start point from main7,
-#       score +1.909; the best, trial 154, +1.970) was chosen with bench/walking_envelope.py on
-#       held-out runs, 2026-12-13 12:35-12:47 UTC: of the six best trials screened (60 s level,
-#       the 10 deg V with 1 m and 2 m downhill, +10 deg for 60 s, -10 and +5 deg, 5 mm uneven seed
-#       4, three 0.6 N s pushes), trials 6 and 5 survived every run and trial 6 walked level
-#       ground at 0.106 m/s (trial 5: 0.101, trial 154: 0.096, below the 0.10 target); the full
-#       envelope of trial 6 then met every walking target.'
+# Preset found by gait_search (gait_tools.gait_search); written 2026-12-15 05:34 UTC by:
+#   gait_search --trials 0 --storage sqlite:////tmp/gs15/search.db --study rt12 --trial 235 --out
+#       src/cpg_generator/config/default.yaml --note 'trial 235 (score +1.398; the best, trial
+#       193, +1.657) was chosen with bench/walking_envelope.py on held-out runs: of the four best
+#       trials screened (193, 180, 235, 154; the quick envelope, then the full one), 180 and 154
+#       fell at the bottom of the 10 deg V in 60 s runs, 193 and 235 crossed it, and 235 survived
+#       more of the robot timings (22 of 26 for 60 s against 21), all 15 uneven runs (193: 14) and
+#       more pushes, and walked level ground at 0.149 m/s. The study held 15 numbers at the point
+#       of the previous default (kept as the preset lockstep): the rhythm, the output mapping and
+#       the slope and heading terms. Its first point took the 12 PD gains from a random draw
+#       (log-uniform around a swing leg'"'"'s delay-safe range) that had stood 2 ms of latency and
+#       a 5 ms period with that rhythm; /tmp/exp/s7.yaml was the previous default with those
+#       gains.'
 # A ROS 2 params file for cpg_node and posture_controller_node (--ros-args --params-file
 #     default.yaml) and gait_eval (--params default.yaml).
 # Base preset: thesis. Keys commented "searched", "derived" or "fixed" were set by the search, the
 #     others are the base's.
-# Objective: mean of the rollout scores (gait_tools.gait_search.rollout_score) over level,
-#     slope_down10, slope_up10, slope_down_up, slope_down_up_long, uneven_s1, push_forward, 30 s
-#     each.
-# Trial 6 of study 'main8' (207 complete trials; the best scores +1.9704), score +1.9086; its
+# Objective: gait_tools.gait_search.trial_score (search space v11) of the rollout scores
+#     (rollout_score) over level, slope_down_up, slope_up10, slope_down10, level_2ms_latency2,
+#     level_5ms_latency1, level_latency5_heavy_soft, level_2ms_light_stiff_slippery,
+#     level_latency1_grippy, slope_down_up_latency2, uneven_s1_latency1_noisy,
+#     push_forward_latency2, random_1, random_3, 20 s each.
+# Trial 235 of study 'rt12' (239 complete trials; the best scores +1.6575), score +1.3978; its
 #     rollouts:
-#   level          no fall         +3.15 m +0.105 m/s cv 0.002 CPG 2.16 Hz score +3.00
-#   slope_down10   no fall         +1.85 m +0.062 m/s cv 0.076 CPG 2.08 Hz score +1.38
-#   slope_up10     no fall         +1.45 m +0.048 m/s cv 0.122 CPG 1.97 Hz score +0.97
-#   slope_down_up  no fall         +1.59 m +0.053 m/s cv 0.201 CPG 2.01 Hz score +1.06
-#   slope_down_up_long no fall         +1.80 m +0.060 m/s cv 0.159 CPG 2.08 Hz score +1.20
-#   uneven_s1      no fall         +3.10 m +0.103 m/s cv 0.024 CPG 2.15 Hz score +2.77
-#   push_forward   no fall         +3.14 m +0.105 m/s cv 0.003 CPG 2.16 Hz score +2.98
+#   level          no fall         +2.92 m +0.146 m/s cv 0.006 CPG 2.07 Hz score +3.77
+#   slope_down_up  FELL at 16.01 s +0.92 m +0.057 m/s cv 0.281 CPG 2.06 Hz score -1.05
+#   slope_up10     no fall         +2.07 m +0.104 m/s cv 0.073 CPG 2.27 Hz score +1.76
+#   slope_down10   no fall         +1.08 m +0.054 m/s cv 0.109 CPG 1.96 Hz score +0.72
+#   level_2ms_latency2 no fall         +3.06 m +0.153 m/s cv 0.006 CPG 2.07 Hz score +3.89
+#   level_5ms_latency1 no fall         +2.90 m +0.145 m/s cv 0.004 CPG 2.11 Hz score +3.79
+#   level_latency5_heavy_soft no fall         +0.65 m +0.032 m/s cv 0.499 CPG 2.88 Hz score +0.43
+#   level_2ms_light_stiff_slippery no fall         +2.84 m +0.142 m/s cv 0.009 CPG 2.31 Hz score
+#       +3.62
+#   level_latency1_grippy no fall         +3.02 m +0.151 m/s cv 0.006 CPG 2.04 Hz score +3.89
+#   slope_down_up_latency2 no fall         +1.18 m +0.059 m/s cv 0.255 CPG 2.06 Hz score +0.79
+#   uneven_s1_latency1_noisy no fall         +2.84 m +0.142 m/s cv 0.018 CPG 2.10 Hz score +3.45
+#   push_forward_latency2 no fall         +3.04 m +0.152 m/s cv 0.007 CPG 2.07 Hz score +3.88
+#   random_1       no fall         +2.87 m +0.143 m/s cv 0.008 CPG 2.14 Hz score +3.67
+#   random_3       no fall         +2.76 m +0.138 m/s cv 0.015 CPG 2.32 Hz score +3.41
 # Isolated CPG (no feedback): 2.650 Hz, hip target +-0.447 rad, knee +-0.201 rad (before the joint
 #     limits).
 # How it was found (search runs, oldest first; warm starts seed a new study with the previous
 #     study's best points):
-#   study 'main1' (search space v2, rollouts
-#       level,slope_down_up,uneven_s1,uneven_s2,push_forward,push_backward of 10.0 s):
-#     478 trials, 1118 s wall, seed 1, 2 jobs, tpe, finished 2026-12-13 06:08 UTC
-#       gait_search --trials 5000 --timeout 2400 --jobs 2 --seed 1 --storage
-#           sqlite:////tmp/gs/search.db --study main1 --out /tmp/gs/main1.yaml
-#       note: stopped by hand after 1118 s (2 running trials failed) to widen K_hp, w_lr and
-#           ankle_kd, whose best values sat at their range ends, and to weight speed x2 (v2
-#           objective: weight 1); provenance recorded afterwards
-#   study 'main3' (search space v3, rollouts
-#       level,slope_down_up,uneven_s1,uneven_s2,push_forward,push_backward of 10.0 s):
-#     551 trials, 1621 s wall, seed 2, 2 jobs, tpe, finished 2026-12-13 06:35 UTC, warm start from
-#         'main1'
-#       gait_search --trials 5000 --timeout 1620 --jobs 2 --seed 2 --storage
-#           sqlite:////tmp/gs/search.db --study main3 --warm-start main1 --out /tmp/gs/main3.yaml
-#       note: provenance recorded afterwards
-#   study 'main4' (search space v3, rollouts
-#       level,slope_down5,slope_up5,slope_down_up,uneven_s1,push_forward,push_backward of 12.0 s):
-#     249 trials, 923 s wall, seed 3, 2 jobs, tpe, finished 2026-12-13 06:53 UTC, warm start from
-#         'main3'
-#       gait_search --trials 5000 --timeout 900 --jobs 2 --seed 3 --storage
-#           sqlite:////tmp/gs/search.db --study main4 --scenarios
-#           level,slope_down5,slope_up5,slope_down_up,uneven_s1,push_forward,push_backward
-#           --duration 12 --warm-start main3 --warm-start-trials 10 --out /tmp/gs/main4.yaml
-#   study 'main5' (search space v4, rollouts
-#       level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
-#       of 12.0 s):
-#     283 trials, 1895 s wall, seed 4, 2 jobs, tpe, finished 2026-12-13 09:03 UTC, warm start from
-#         'main4'
-#       gait_search --trials 5000 --timeout 2700 --jobs 2 --seed 4 --storage
-#           sqlite:////tmp/gs/search.db --study main5 --scenarios
-#           level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
-#           --duration 12 --warm-start main4 --warm-start-trials 10 --out /tmp/gs/main5.yaml
-#       note: stopped by hand (Ctrl-C) after 1895 s to add slope_lean_gain (search space v5, study
-#           main6); provenance recorded afterwards
-#   study 'main7' (search space v6, rollouts
-#       level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
+#   study 'rt12' (search space v11, rollouts
+#       level,slope_down_up,slope_up10,slope_down10,level_2ms_latency2,level_5ms_latency1,level_latency5_heavy_soft,level_2ms_light_stiff_slippery,level_latency1_grippy,slope_down_up_latency2,uneven_s1_latency1_noisy,push_forward_latency2,random_1,random_3
 #       of 20.0 s):
-#     340 trials, 2713 s wall, seed 7, 2 jobs, tpe, finished 2026-12-13 12:05 UTC, warm start from
-#         'main5'
-#       gait_search --trials 5000 --timeout 2700 --jobs 2 --seed 7 --storage
-#           sqlite:////tmp/gs/search.db --study main7 --scenarios
-#           level,slope_down10,slope_up10,slope_down_up,slope_down5,slope_up5,uneven_s1,push_forward
-#           --duration 20 --warm-start main5 --warm-start-trials 20 --startup-trials 20 --out
-#           /tmp/gs/main7.yaml
-#   study 'main8' (search space v7, rollouts
-#       level,slope_down10,slope_up10,slope_down_up,slope_down_up_long,uneven_s1,push_forward of
-#       30.0 s):
-#     207 trials, 2719 s wall, seed 8, 2 jobs, tpe, finished 2026-12-13 12:51 UTC, warm start from
-#         'main7'
-#       gait_search --trials 5000 --timeout 2700 --jobs 2 --seed 8 --storage
-#           sqlite:////tmp/gs/search.db --study main8 --scenarios
-#           level,slope_down10,slope_up10,slope_down_up,slope_down_up_long,uneven_s1,push_forward
-#           --duration 30 --warm-start main7 --warm-start-trials 20 --startup-trials 20 --out
-#           /tmp/gs/main8.yaml
-# Note: trial 6 (a warm-start point from main7, score +1.909; the best, trial 154, +1.970) was
-#     chosen with bench/walking_envelope.py on held-out runs, 2026-12-13 12:35-12:47 UTC: of the
-#     six best trials screened (60 s level, the 10 deg V with 1 m and 2 m downhill, +10 deg for 60
-#     s, -10 and +5 deg, 5 mm uneven seed 4, three 0.6 N s pushes), trials 6 and 5 survived every
-#     run and trial 6 walked level ground at 0.106 m/s (trial 5: 0.101, trial 154: 0.096, below
-#     the 0.10 target); the full envelope of trial 6 then met every walking target.
+#     241 trials, 1604 s wall, seed 32, 2 jobs, tpe, finished 2026-12-15 05:09 UTC, warm start
+#         from preset '/tmp/exp/s7.yaml'
+#       gait_search --trials 5000 --timeout 3000 --jobs 2 --seed 32 --storage
+#           sqlite:////tmp/gs15/search.db --study rt12 --warm-start-preset /tmp/exp/s7.yaml
+#           --search-only
+#           hip_bandwidth,hip_damping_ratio,knee_bandwidth,knee_damping_ratio,ankle_bandwidth,ankle_damping_ratio,hip_roll_bandwidth,hip_roll_damping_ratio,ankle_roll_bandwidth,ankle_roll_damping_ratio,ankle_trunk_kp,ankle_trunk_kd,feedback_hip_position_gain,feedback_hip_velocity_gain,feedback_knee_position_gain,feedback_knee_velocity_gain
+#           --scenarios
+#           level,slope_down_up,slope_up10,slope_down10,level_2ms_latency2,level_5ms_latency1,level_latency5_heavy_soft,level_2ms_light_stiff_slippery,level_latency1_grippy,slope_down_up_latency2,uneven_s1_latency1_noisy,push_forward_latency2,random_1,random_3
+#           --duration 20 --startup-trials 15
+#       note: interrupted (SIGINT, Ctrl-C)
+# Note: trial 235 (score +1.398; the best, trial 193, +1.657) was chosen with
+#     bench/walking_envelope.py on held-out runs: of the four best trials screened (193, 180, 235,
+#     154; the quick envelope, then the full one), 180 and 154 fell at the bottom of the 10 deg V
+#     in 60 s runs, 193 and 235 crossed it, and 235 survived more of the robot timings (22 of 26
+#     for 60 s against 21), all 15 uneven runs (193: 14) and more pushes, and walked level ground
+#     at 0.149 m/s. The study held 15 numbers at the point of the previous default (kept as the
+#     preset lockstep): the rhythm, the output mapping and the slope and heading terms. Its first
+#     point took the 12 PD gains from a random draw (log-uniform around a swing leg's delay-safe
+#     range) that had stood 2 ms of latency and a 5 ms period with that rhythm; /tmp/exp/s7.yaml
+#     was the previous default with those gains.
 
 cpg_node:
   ros__parameters:
@@ -100,10 +77,10 @@ cpg_node:
     w_left_right: 2.1505963432175745         # searched [0.25, 4]; base 2.0
     w_knee_left_right: 0.0                   # fixed by gait_search; base 0.0
     adaptation_source: output                # fixed by gait_search; base output
-    feedback_hip_position_gain: 3.0765928095252426 # searched [0, 4]; base 0.2
-    feedback_hip_velocity_gain: 0.09764725032895785 # searched [0, 0.3]; base 0.2
-    feedback_knee_position_gain: 0.15834117556190533 # searched [0, 2]; base 0.5
-    feedback_knee_velocity_gain: 0.2936952265637361 # searched [0, 0.3]; base 0.5
+    feedback_hip_position_gain: 2.8336130910773223 # searched [0, 4]; base 0.2
+    feedback_hip_velocity_gain: 0.12759196275386678 # searched [0, 0.3]; base 0.2
+    feedback_knee_position_gain: 0.43719181288946873 # searched [0, 2]; base 0.5
+    feedback_knee_velocity_gain: 0.2500824058616628 # searched [0, 0.3]; base 0.5
     standing_hip_angle: -0.18958968805997917 # derived: = output_offset_hip; base 0.0
     standing_knee_angle: 0.31855046248369323 # derived: = output_offset_knee; base 0.0
     output_gain_hip: 1.2717298617500299      # derived: from hip_amplitude_rad (probe); base 1.0
@@ -114,18 +91,18 @@ cpg_node:
 
 posture_controller_node:
   ros__parameters:
-    hip_kp: 31.740287632717152               # searched [20, 400]; base 300.0
-    hip_kd: 6.422689585470506                # searched [0.3, 15]; base 10.0
-    knee_kp: 146.9248931408085               # searched [5, 200]; base 20.0
-    knee_kd: 0.35487691187316267             # searched [0.1, 8]; base 0.5
-    ankle_kp: 13.882174074646558             # searched [2, 100]; base 50.0
-    ankle_kd: 0.07356258316760217            # searched [0.01, 5]; base 1.0
-    ankle_trunk_kp: 33.49720911809053        # searched [0, 60]; base 25.0
-    ankle_trunk_kd: 1.128918786923924        # searched [0, 5]; base 1.0
-    hip_roll_kp: 100.0                       # base 100.0
-    hip_roll_kd: 1.0                         # base 1.0
-    ankle_roll_kp: 200.0                     # base 200.0
-    ankle_roll_kd: 2.0                       # base 2.0
+    hip_kp: 5.613172244716492                # derived: I w^2, w = hip_bandwidth (pd_gains); base 300.0
+    hip_kd: 0.3012932665805894               # derived: 2 zeta I w, zeta = hip_damping_ratio; base 10.0
+    knee_kp: 8.960926647275231               # derived: I w^2, w = knee_bandwidth (pd_gains); base 20.0
+    knee_kd: 0.2120248478438876              # derived: 2 zeta I w, zeta = knee_damping_ratio; base 0.5
+    ankle_kp: 3.7140311249775957             # derived: I w^2, w = ankle_bandwidth (pd_gains); base 50.0
+    ankle_kd: 0.04337601424921572            # derived: 2 zeta I w, zeta = ankle_damping_ratio; base 1.0
+    ankle_trunk_kp: 10.137166881247653       # searched [0, 60]; base 25.0
+    ankle_trunk_kd: 0.6674863241957195       # searched [0, 5]; base 1.0
+    hip_roll_kp: 4.256587145417182           # derived: I w^2, w = hip_roll_bandwidth (pd_gains); base 100.0
+    hip_roll_kd: 0.47941432441421034         # derived: 2 zeta I w, zeta = hip_roll_damping_ratio; base 1.0
+    ankle_roll_kp: 6.876799599453664         # derived: I w^2, w = ankle_roll_bandwidth (pd_gains); base 200.0
+    ankle_roll_kd: 0.05380175643146818       # derived: 2 zeta I w, zeta = ankle_roll_damping_ratio; base 2.0
     ground_pitch_adaptation: 0.1630126150901297 # searched [0, 1]; not in base
     slope_lean_gain: 0.1407191572683136      # searched [0, 1.5]; not in base
     uphill_hip_flexion_gain: 1.9520203140836088 # searched [0, 2]; not in base

@@ -879,7 +879,11 @@ def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
                'w_extensor_flexor': "w_extensor_flexor_fraction between 1 + tau/tau' and "
                                     '1 + beta',
                'standing_hip_angle': '= output_offset_hip',
-               'standing_knee_angle': '= output_offset_knee'}
+               'standing_knee_angle': '= output_offset_knee',
+               **{f'{prefix}_kp': f'I w^2, w = {prefix}_bandwidth (pd_gains)'
+                  for prefix in PD_JOINTS},
+               **{f'{prefix}_kd': f'2 zeta I w, zeta = {prefix}_damping_ratio'
+                  for prefix in PD_JOINTS}}
     return f'# derived: {derived.get(name, "searched")}; {base_text}'
 
 

@@ -1,13 +1,12 @@
 """The default preset walks: 10 s of level ground in the in-process closed loop (gait_eval's core).
 
-The README ("Does it walk?") documents, for 60 s of level ground: no fall, 0.106 m/s, stride
-CV 0.001, CPG 2.16 Hz, touchdowns 4.31 Hz (locked 2:1). A 10 s run from standstill gives
-0.101 m/s (the first two seconds are the start-up, 0.077 m/s), stride CV 0.002, CPG 2.17 Hz,
-touchdowns 4.31 Hz. The bands below are what "walks" means, not those digits: a changed but
+The README ("Does it walk?") documents, for 60 s of level ground: no fall, 0.149 m/s, stride
+CV 0.004, CPG 2.06 Hz, touchdowns 4.11 Hz (locked 2:1). A 10 s run from standstill gives
+0.142 m/s, stride CV 0.008, CPG 2.08 Hz. The bands below are what "walks" means, not those digits: a changed but
 walking gait passes, a robot that falls, stands, steps in place, shuffles or limps does not.
 
-Checked against broken presets when this test was written (the default with one value changed,
-10 s each): ankle_trunk_kp 0 falls at 1.7 s; tonic_input 0.5 shuffles regularly at 0.043 m/s,
+Checked against broken presets when this test was written (the default of then, now the preset
+lockstep, with one value changed, 10 s each): ankle_trunk_kp 0 falls at 1.7 s; tonic_input 0.5 shuffles regularly at 0.043 m/s,
 CV 0.006, CPG 2.26 Hz (only the speed checks catch it); output_gain_knee 0.2 limps at 0.086 m/s,
 CV 0.25, 4.69 touchdowns/s at 2.53 Hz, one foot stepping twice in a row (the stride CV, the 2:1
 lock and the alternation catch it, the speed check alone would not); hip_kp 300 stands, 0
@@ -33,12 +32,12 @@ MIN_SPEED_MPS = 0.08
 #: irregular gait some pushes leave the robot in has 0.4, a limping variant 0.25.
 MAX_STRIDE_CV = 0.05
 #: The hip rhythm must be there (a CPG that settles gives 0 Hz, as the thesis preset does).
-#: The isolated default CPG runs at 2.65 Hz; entrained with the body it walks at 2.16 Hz on
-#: level ground and 1.94 Hz uphill. 1.5-3 Hz leaves that entrainment room either way, and
+#: The isolated default CPG runs at 2.65 Hz; entrained with the body it walks at 2.06 Hz on
+#: level ground and 2.25 Hz uphill. 1.5-3 Hz leaves that entrainment room either way, and
 #: excludes a CPG that runs free of the body (a standing robot's CPG at 3.8 Hz).
 CPG_BAND_HZ = (1.5, 3.0)
 #: One CPG cycle is one stride, a left and a right step: touchdowns / CPG cycles = 2 when the
-#: legs follow the rhythm (README: 4.31 / 2.16 Hz = 1.99). 5 % either way: a foot that bounces
+#: legs follow the rhythm (README: 4.11 / 2.06 Hz = 2.0). 5 % either way: a foot that bounces
 #: (counted touchdowns far above 2 per cycle), drags or misses steps breaks the lock.
 STEPS_PER_CPG_CYCLE = (1.9, 2.1)
 #: Independent of the simulator's fall detector (trunk below 0.15 m, tilt beyond 45 deg): the
