@@ -38,7 +38,7 @@ def one_run(out: Path, args, executor: str) -> dict:
     text = proc.stdout + proc.stderr
     log = out / 'logs' / 'biped_sim_node.log'
     log_text = log.read_text() if log.exists() else ''
-    row = {'command': f'NODE_SUPPORT_EXECUTOR={executor} ' + ' '.join(command[1:]),
+    row = {'command': f'NODE_SUPPORT_EXECUTOR={executor} scripts/walk ' + ' '.join(command[1:]),
            'status': proc.returncode}
     fell = re.search(r'the robot fell at t = ([0-9.]+) s', text)
     row['fall_s'] = float(fell.group(1)) if fell else None
