@@ -59,8 +59,8 @@ def test_a_hard_push_knocks_the_standing_robot_over():
 def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
     """The default preset down 1 m of the 10 deg V (thesis 5.8) and up the other side.
 
-    30 s reach the bottom at about 20 s (0.057 m/s downhill) and leave 10 s of upslope, which
-    is the least that gives the up segment a few strides; 2.6 s of wall time."""
+    30 s reach the bottom at about 22 s (0.045 m/s downhill) and leave 8 s of upslope, which
+    is about the least that gives the up segment a few strides; 2.6 s of wall time."""
     terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
     result = ClosedLoop(load_preset('default'), terrain).run(30.0, record=True)
     assert not result['fell']
@@ -73,7 +73,7 @@ def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
     assert (down['name'], up['name']) == ('down', 'up')
     for segment in (down, up):
         # data on either slope: seconds of it, walking forward at more than 0.02 m/s
-        # (measured 0.057 down, 0.044 up; a gait stepping in place at the foot of the
+        # (measured 0.045 down, 0.093 up; a gait stepping in place at the foot of the
         # upslope, as those before main7 did, gives ~0), the CPG running in the band of
         # test_default_walks.py
         assert segment['duration_s'] > 5.0, segment
@@ -84,7 +84,16 @@ def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
     for segment, inside in ((down, (trunk_x >= SLOPE_START_M) & (trunk_x < turn)),
                             (up, trunk_x >= turn)):
         assert segment['duration_s'] == pytest.approx(t[inside][-1] - t[inside][0])
-    # thesis Fig. 5.18: the CPG slows on the upslope (README: 2.07 down, 1.94 Hz up)
+
+
+def test_the_lockstep_presets_cpg_slows_on_the_upslope():
+    """Thesis Fig. 5.18 with the preset that reproduces it (README: 2.07 Hz down, 1.94 Hz up),
+    in the lockstep it was found for. The default does not (1.96 down, 2.24 up: README)."""
+    terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
+    result = ClosedLoop(load_preset('lockstep'), terrain).run(30.0)
+    assert not result['fell']
+    down, up = result['segments']
+    assert up['duration_s'] > 5.0 and up['mean_speed_mps'] > 0.02, up
     assert up['cpg_frequency_hz'] < down['cpg_frequency_hz']
 
 
