@@ -49,6 +49,7 @@ non-finite value is ever published.
 """
 from __future__ import annotations
 
+import collections
 import functools
 import math
 import sys
@@ -82,6 +83,10 @@ from node_support.throttle import ThrottledLog
 
 Spec = functools.partial(spec_params.Spec, runtime_changeable=False)
 """A node parameter (node_support.parameters.Spec); none can change at run time."""
+
+#: How many command latencies a realtime run keeps for its p50/p99 (the newest; about 8 min
+#: at 5 ms, bounded so a long run does not grow without end).
+COMMAND_LATENCY_SAMPLES = 100_000
 
 PARAMETER_SPECS = (
     Spec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
@@ -232,7 +237,8 @@ class BipedSimNode(Node):
             # clock (the timer fired late and caught up): totals for the run, and the totals
             # at the last 5 s report
             self._missed = [0, 0, 0]            # periods, stale, behind
-            self._command_latencies = []
+            # the newest COMMAND_LATENCY_SAMPLES latencies [s] (bounded for long runs)
+            self._command_latencies = collections.deque(maxlen=COMMAND_LATENCY_SAMPLES)
             self._missed_at_report = [0, 0, 0]
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
@@ -392,12 +398,12 @@ class BipedSimNode(Node):
         now = time.monotonic()
         if self.mode == 'realtime':
             # it acts from its arrival: the newest state's sim time plus the wall time since
+            # the state's publication, which is also the command latency (a lower bound for a
+            # command that answers an older state)
             since = now - self._last_publish_wall if self._started else 0.0
             self._link.send(self.sim.time_ns + int(since * 1e9), values)
-        if self.mode == 'realtime' and self._started and now - self._last_publish_wall < 1.0:
-            # command latency: from the newest state's publication to this command (a lower
-            # bound for a command that answers an older state)
-            self._command_latencies.append(now - self._last_publish_wall)
+            if self._started and since < 1.0:
+                self._command_latencies.append(since)
         self._last_command_wall = now
         if self.mode == 'sync' and self._started and not self._paused and not self.done:
             self._step()

@@ -87,6 +87,16 @@ class SearchParameter:
     why: str
 
 
+def _pd_parameters(prefix: str, joint: str, thesis: str) -> tuple[SearchParameter, ...]:
+    """The two searched numbers of one joint PD: its natural frequency and damping ratio."""
+    return (SearchParameter(f'{prefix}_bandwidth', 10.0, 100.0, True,
+                            f'natural frequency w [rad/s] of the {joint}: kp = I w^2. 10 rad/s '
+                            "is a 1.6 Hz joint, about the gait's rhythm; 100 leaves no margin "
+                            f'for 5 ms of delay. Table 5.3: {thesis}.'),
+            SearchParameter(f'{prefix}_damping_ratio', 0.3, 2.0, True,
+                            f'damping ratio zeta of the {joint}: kd = 2 zeta I w.'))
+
+
 SEARCH_SPACE: tuple[SearchParameter, ...] = (
     # --- rhythm: Matsuoka network (eq. 5.1-5.3). Its shape (four numbers below) is searched,
     # its time scale and amplitude are set from a measured probe (see cpg_from_search_point):
@@ -145,20 +155,12 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     # kd = 2 zeta I w (pd_gains). A command delay d bounds w (the loop is unstable once w d
     # nears the PD's phase lead, about 1 rad); searched as kp and kd (v9), most points were
     # far under- or over-damped, and only gains near w 40-50 rad/s stood 5 ms of latency.
-    *(param for prefix, (joint_text, thesis) in (
-        ('hip', ('hip pitch (eq. 5.4), I ~ 0.020 kg m^2', 'Table 5.3: kp 300, kd 10')),
-        ('knee', ('knee (eq. 5.5), I ~ 0.0074 kg m^2', 'Table 5.3: kp 20, kd 0.5')),
-        ('ankle', ('ankle pitch, joint line of eq. 5.10, I ~ 0.0010 kg m^2',
-                   'Table 5.3: kp 50, kd 1')),
-        ('hip_roll', ('hip roll (eq. 5.14), I ~ 0.020 kg m^2', 'Table 5.3: kp 100, kd 1')),
-        ('ankle_roll', ('ankle roll (eq. 5.13), I ~ 0.0010 kg m^2',
-                        'Table 5.3: kp 200, kd 2'))) for param in (
-        SearchParameter(f'{prefix}_bandwidth', 10.0, 100.0, True,
-                        f'natural frequency w [rad/s] of the {joint_text}: kp = I w^2. '
-                        f'10 rad/s is a 1.6 Hz joint, about the gait\'s rhythm; 100 leaves '
-                        f'no margin for 5 ms of delay. {thesis}.'),
-        SearchParameter(f'{prefix}_damping_ratio', 0.3, 2.0, True,
-                        f'damping ratio zeta of the {joint_text}: kd = 2 zeta I w.'))),
+    *_pd_parameters('hip', 'hip pitch (eq. 5.4), I ~ 0.020 kg m^2', 'kp 300, kd 10'),
+    *_pd_parameters('knee', 'knee (eq. 5.5), I ~ 0.0074 kg m^2', 'kp 20, kd 0.5'),
+    *_pd_parameters('ankle', 'ankle pitch, joint line of eq. 5.10, I ~ 0.0010 kg m^2',
+                    'kp 50, kd 1'),
+    *_pd_parameters('hip_roll', 'hip roll (eq. 5.14), I ~ 0.020 kg m^2', 'kp 100, kd 1'),
+    *_pd_parameters('ankle_roll', 'ankle roll (eq. 5.13), I ~ 0.0010 kg m^2', 'kp 200, kd 2'),
     SearchParameter('ankle_trunk_kp', 0.0, 60.0, False,
                     'k_p2 [N m/rad] (eq. 5.10) trunk-pitch term; gravity\'s toppling '
                     'stiffness is ~5.5 N m/rad, the 5 N m ankle saturation caps it. Thesis 25.'),
