@@ -1,45 +1,26 @@
 """Running a node: spin until shutdown (Ctrl-C, SIGTERM) or a condition, exit codes.
 
-rclpy's SingleThreadedExecutor, one instance reused for the whole run, unless the environment
-variable NODE_SUPPORT_EXECUTOR=events selects rclpy's experimental EventsExecutor (``single``,
-the default, or unset: SingleThreadedExecutor; anything else is refused like a bad start-up
-parameter, exit 2). The EventsExecutor costs much less per message: the three-node sync graph
-ran at 0.84 x real time against 0.45 x, 1.59 ms of CPU per tick in all against 3.65
-(`bench/perf.py` on this 2-core machine, 2026-12-13; see the top-level README, Performance).
+rclpy's EventsExecutor (``rclpy.experimental``), one instance reused for the whole run, unless
+the environment variable NODE_SUPPORT_EXECUTOR=single selects rclpy's SingleThreadedExecutor
+(``events``, the default, or unset: EventsExecutor; anything else is refused like a bad
+start-up parameter, exit 2). The EventsExecutor dispatches from C++ and costs less than half
+the CPU per message: the SingleThreadedExecutor rebuilds its wait set in Python for every
+callback (`bench/perf.py`; README, Performance). In realtime mode that is latency: the
+command answering a state arrives about twice as late with the SingleThreadedExecutor
+(docs/robot_timing.md).
 
-It is opt-in because of a shutdown hang seen with it: an idle node logged "SIGINT received:
-shutting down", i.e. its spin loop and the executor's shutdown had returned, and was still
-running 30 s later; a py-spy dump showed the main thread holding the GIL in Node.destroy_node,
-in `destroy_when_not_in_use()` (rcl/rmw/Fast DDS tearing the node down, after every
-publisher, subscription and timer had been destroyed). Seen twice in about a thousand
-start-SIGINT cycles of the four idle nodes. The SingleThreadedExecutor is not free of it
-either: in a CI run a biped_sim_node that had rejected a start-up parameter printed its
-error and was still running 60 s later. The cause is not known, so the teardown is bounded
-instead (:class:`Teardown`): a node that is told to stop, stops.
+Teardown: rcl/rmw can hang while a node is destroyed, with either executor (seen about once
+in a thousand shutdowns here: a node that had logged its shutdown, or rejected a start-up
+parameter, still running 30-60 s later, its main thread in ``Node.destroy_node``). The cause
+is not known, so the teardown is bounded (:class:`Teardown`): a node that is told to stop,
+stops, with the status it would have had.
 
-Until 2026-12-13 graph tests also failed now and then with it at start-up. The cause was
-DDS discovery at start-up, which both executors share, not the executor: a participant running
-before the others (a test's node, the recorder) often met them only at Fast DDS's periodic
-participant announcement, about 3.5 s after it started, and the simulator's readiness check saw
-only its own side of the graph, so a faster loop ran further before the late pairs matched (a
-2 s test run ended before the test heard /clock; a bag lacked the first 987 CPG targets). Two
-changes removed the race rather than its timing, and with them the EventsExecutor became the
-default for a few hours (until the shutdown hang above):
-
-- readiness is judged where it can be seen: biped_sim_node counts the readers its own writers
-  have matched, and for the topics it subscribes to it waits until each publishing node has
-  answered a service call (node_support.readiness.PublisherHandshake, which says why that
-  proves the publisher sends to it); the recorder does the same for every topic it records and
-  then creates ~/ready, cpg_node creates ~/ready once its writers have matched the readers
-  named in `ready_when_matched`, and scripts/walk's simulator waits for both; tests put the
-  topics they listen to in the simulator's wait;
-- scripts/env.sh exports a Fast DDS profile (scripts/fastdds_profile.xml) with a 0.25 s
-  participant announcement period, so the late pairs meet within about 0.25 s; it only makes
-  the wait shorter, the checks above make it correct.
-
-With both, test_killed_controller_restarts_and_the_run_completes passed 20 of 20 in each of
-three batches, test_reliability.py twice, test_walk.py three times, the full suite and a
-fresh-clone CI run, all with the EventsExecutor (2026-12-13).
+Start-up: both executors share DDS discovery, which is where the graph's start-up races
+were; readiness is judged where it can be seen (node_support.readiness: the simulator counts
+the readers its own writers have matched and handshakes with each publisher of its
+subscriptions; cpg_node and the recorder raise ~/ready), and scripts/env.sh's Fast DDS
+profile (scripts/fastdds_profile.xml) announces participants every 0.25 s so that the late
+pairs meet soon; the checks make it correct, the profile only makes it quick.
 
 Signals: rclpy's own SIGINT/SIGTERM handlers shut the context down from the signal handler
 while the spin loop or a callback may still be using it (a publisher's context turns invalid
@@ -75,10 +56,10 @@ from rclpy.signals import SignalHandlerOptions
 
 from node_support.parameters import ParameterError
 
-#: environment variable naming the executor: 'single' (default) or 'events'
+#: environment variable naming the executor: 'events' (default) or 'single'
 EXECUTOR_ENV = 'NODE_SUPPORT_EXECUTOR'
 EXECUTORS = ('events', 'single')
-DEFAULT_EXECUTOR = 'single'
+DEFAULT_EXECUTOR = 'events'
 EXIT_OK = 0
 EXIT_BAD_PARAMETER = 2
 EXIT_ERROR = 1
@@ -108,7 +89,7 @@ def install_stop_handlers() -> StopRequest:
 
 
 def make_executor(context, kind: str | None = None):
-    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'single')."""
+    """The executor named by `kind` (default: $NODE_SUPPORT_EXECUTOR, else 'events')."""
     if kind is None:
         kind = os.environ.get(EXECUTOR_ENV, '') or DEFAULT_EXECUTOR
     if kind == 'single':

@@ -9,20 +9,20 @@ from node_support.parameters import ParameterError
 
 
 @pytest.mark.parametrize('value', [None, ''])
-def test_default_is_the_single_threaded_executor(context, monkeypatch, value):
+def test_default_is_the_events_executor(context, monkeypatch, value):
     if value is None:
         monkeypatch.delenv(EXECUTOR_ENV, raising=False)
     else:
         monkeypatch.setenv(EXECUTOR_ENV, value)
     executor = make_executor(context)
-    assert isinstance(executor, SingleThreadedExecutor)
+    assert type(executor).__name__ == 'EventsExecutor'   # rclpy exports a factory, not the class
     executor.shutdown()
 
 
-def test_events_selects_the_events_executor(context, monkeypatch):
-    monkeypatch.setenv(EXECUTOR_ENV, 'events')
+def test_single_selects_the_single_threaded_executor(context, monkeypatch):
+    monkeypatch.setenv(EXECUTOR_ENV, 'single')
     executor = make_executor(context)
-    assert type(executor).__name__ == 'EventsExecutor'
+    assert isinstance(executor, SingleThreadedExecutor)
     executor.shutdown()
 
 
