@@ -3,15 +3,18 @@
     gait_eval [--terrain level|slope|slope_down_up|uneven] [--slope-deg D] [--transition-m X]
               [--roughness M] [--seed S] [--duration S] [--preset NAME | --params FILE.yaml]
               [--push-time T --push-impulse NS --push-direction forward|backward|left|right]
-              [--control-period S] [--latency-ms MS] [--jitter-ms MS] [--mass-scale X]
+              [--control-period S] [--latency-ms MS] [--jitter-ms MS]
+              [--target-lag-periods N] [--mass-scale X]
               [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M] [--friction MU]
               [--imu-noise RAD] [--json]
 
 The same cores as biped_sim_node, cpg_node and posture_controller_node, composed in one
 process (gait_tools.harness), at the nodes' control period; or with what a real robot adds:
 another control period, a command latency with jitter (the torque computed from the state at
-t acts from t + latency, the previous one held until then), and model error. The JSON echoes
-these settings (control_period_s, latency_ms, jitter_ms, mass_scale, ground_stiffness,
+t acts from t + latency, the previous one held until then), CPG targets N periods old (the
+realtime graph's controller answers a state with the newest targets it has, usually those of
+the previous state), and model error. The JSON echoes these settings (control_period_s,
+latency_ms, jitter_ms, target_lag_periods, mass_scale, ground_stiffness,
 ground_damping, friction, imu_noise_rad). With --json, one JSON object on
 stdout (keys documented in the README); otherwise a progress line on stderr and a readable
 summary on stdout. A fall (trunk centre below biped_sim's fall_height above the ground, or
@@ -38,6 +41,7 @@ from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
                                      GROUND_DAMPING_RANGE_NS_PER_M,
                                      GROUND_STIFFNESS_RANGE_N_PER_M, IMU_NOISE_RANGE_RAD,
                                      JITTER_RANGE_S, LATENCY_RANGE_S, MASS_SCALE_RANGE,
+                                     TARGET_LAG_RANGE_PERIODS,
                                      LoopTiming, ModelError)
 
 DEFAULT_PRESET = 'default'
@@ -85,6 +89,9 @@ def build_parser() -> ArgumentParser:
                        '[ms] (0)')
     robot.add_argument('--jitter-ms', type=number(*_ms(JITTER_RANGE_S), 'ms'), default=0.0,
                        metavar='MS', help='each latency plus U(0, MS) [ms], seeded by --seed (0)')
+    robot.add_argument('--target-lag-periods', type=integer(*TARGET_LAG_RANGE_PERIODS),
+                       default=0, metavar='N', help='the controller answers each state with '
+                       'the CPG targets of N control periods before; realtime mode: 1 (0)')
     robot.add_argument('--mass-scale', type=number(*MASS_SCALE_RANGE), default=1.0,
                        metavar='X', help="every link's mass and inertia times X (1)")
     robot.add_argument('--ground-stiffness', type=number(*GROUND_STIFFNESS_RANGE_N_PER_M, 'N/m'),
@@ -106,7 +113,8 @@ def build_parser() -> ArgumentParser:
 def robot_from_args(args) -> tuple[LoopTiming, ModelError]:
     """The LoopTiming and ModelError the command line asks for."""
     timing = LoopTiming(control_period_s=args.control_period, latency_s=args.latency_ms / 1e3,
-                        jitter_s=args.jitter_ms / 1e3, seed=args.seed)
+                        jitter_s=args.jitter_ms / 1e3, seed=args.seed,
+                        target_lag_periods=args.target_lag_periods)
     model = ModelError(mass_scale=args.mass_scale, ground_stiffness=args.ground_stiffness,
                        ground_damping=args.ground_damping, friction=args.friction,
                        imu_noise_rad=args.imu_noise)

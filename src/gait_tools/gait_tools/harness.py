@@ -21,6 +21,7 @@ gait searchable (gait_search) and the graph testable against it.
 """
 from __future__ import annotations
 
+import collections
 import contextlib
 import dataclasses
 import math
@@ -197,6 +198,7 @@ class ClosedLoop:
         return {'control_period_s': self.sim.control_period,
                 'latency_ms': self.timing.latency_s * 1e3,
                 'jitter_ms': self.timing.jitter_s * 1e3,
+                'target_lag_periods': self.timing.target_lag_periods,
                 'mass_scale': self.model.mass_scale,
                 'ground_stiffness': self.model.ground_stiffness,
                 'ground_damping': self.model.ground_damping,
@@ -236,6 +238,9 @@ class ClosedLoop:
         imu_noise = self.model.imu_noise_rad
         noise = np.random.default_rng(self.timing.seed)
         last_ns = None
+        lag = self.timing.target_lag_periods
+        # the targets of the last `lag` + 1 ticks, oldest first (until then: the first ones)
+        answered = collections.deque(maxlen=lag + 1) if lag else None
         fell, fall_time = False, None
         wall_start = time.perf_counter()
         next_progress = 1.0
@@ -248,6 +253,9 @@ class ClosedLoop:
             cpg_tick(cpg, dt, positions[_CPG_INDEX], velocities[_CPG_INDEX], left[2], right[2],
                      threshold)
             targets = cpg.targets
+            if answered is not None:   # the controller has the targets of `lag` ticks before
+                answered.append(targets.copy())
+                targets = answered[0]
             # posture_controller_node
             pitch, pitch_rate, yaw = trunk_angles_from_imu(*orientation.tolist(),
                                                            *gyro.tolist())

@@ -23,6 +23,7 @@ _NS_PER_S = 1_000_000_000
 CONTROL_PERIOD_RANGE_S = (0.0005, 0.01)
 LATENCY_RANGE_S = (0.0, 0.05)
 JITTER_RANGE_S = (0.0, 0.05)
+TARGET_LAG_RANGE_PERIODS = (0, 10)
 MASS_SCALE_RANGE = (0.5, 2.0)
 IMU_NOISE_RANGE_RAD = (0.0, 0.2)
 GROUND_STIFFNESS_RANGE_N_PER_M = (1000.0, 1e6)
@@ -83,18 +84,29 @@ class LoopTiming:
         simulator's control_period, 1 ms by default). A multiple of the 0.5 ms physics step.
     latency_s: from the state a command answers to the command acting on the motors.
     jitter_s: each command's latency is latency_s + U(0, jitter_s), drawn with `seed`.
+    target_lag_periods: the controller answers the state of tick n with the CPG targets that
+        answered the state of tick n - target_lag_periods. In sync mode the controller pairs
+        a state with the targets of the same stamp (0); in realtime mode it takes the newest
+        targets it has, and those usually answer the previous state (1): cpg_node is still
+        computing the current one when the controller answers it.
     """
 
     control_period_s: float | None = None
     latency_s: float = 0.0
     jitter_s: float = 0.0
     seed: int = 0
+    target_lag_periods: int = 0
 
     def __post_init__(self):
         if self.control_period_s is not None:
             check_range('control_period', self.control_period_s, *CONTROL_PERIOD_RANGE_S, 's')
         check_range('latency', self.latency_s, *LATENCY_RANGE_S, 's')
         check_range('jitter', self.jitter_s, *JITTER_RANGE_S, 's')
+        lag = self.target_lag_periods
+        if isinstance(lag, bool) or not isinstance(lag, (int, np.integer)) \
+                or not TARGET_LAG_RANGE_PERIODS[0] <= lag <= TARGET_LAG_RANGE_PERIODS[1]:
+            raise ValueError(f'target_lag_periods={lag!r} must be an integer in '
+                             f'[{TARGET_LAG_RANGE_PERIODS[0]}, {TARGET_LAG_RANGE_PERIODS[1]}]')
 
     def command_link(self, physics_step_ns: int, joint_count: int) -> CommandLink:
         """The wire to the motors with this latency and jitter."""

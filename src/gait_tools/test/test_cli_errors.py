@@ -111,7 +111,8 @@ def test_gait_eval_refuses_a_push_after_the_end():
     ('--roughness', 'inf'), ('--transition-m', 'nan'), ('--transition-m', '0'),
     ('--push-impulse', 'nan'), ('--push-time', '-inf'),
     ('--control-period', '0.02'), ('--control-period', '0'), ('--latency-ms', '-1'),
-    ('--latency-ms', '100'), ('--jitter-ms', 'nan'), ('--mass-scale', '0.1'),
+    ('--latency-ms', '100'), ('--jitter-ms', 'nan'), ('--target-lag-periods', '11'),
+    ('--target-lag-periods', '0.5'), ('--mass-scale', '0.1'),
     ('--ground-stiffness', '5'), ('--ground-damping', '-3'), ('--friction', '0'),
     ('--imu-noise', '1'),
 ])
@@ -131,13 +132,14 @@ def test_gait_eval_echoes_the_timing_and_model_it_ran_with():
     proc = run('gait_tools.gait_eval', '--duration', '0.05', '--json', '--control-period',
                '0.002', '--latency-ms', '3', '--jitter-ms', '1', '--mass-scale', '0.9',
                '--ground-stiffness', '80000', '--ground-damping', '50', '--friction', '0.6',
-               '--imu-noise', '0.01')
+               '--imu-noise', '0.01', '--target-lag-periods', '1')
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
-    assert {k: result[k] for k in ('control_period_s', 'latency_ms', 'jitter_ms', 'mass_scale',
-                                   'ground_stiffness', 'ground_damping', 'friction',
-                                   'imu_noise_rad')} == {
-        'control_period_s': 0.002, 'latency_ms': 3.0, 'jitter_ms': 1.0, 'mass_scale': 0.9,
+    assert {k: result[k] for k in ('control_period_s', 'latency_ms', 'jitter_ms',
+                                   'target_lag_periods', 'mass_scale', 'ground_stiffness',
+                                   'ground_damping', 'friction', 'imu_noise_rad')} == {
+        'control_period_s': 0.002, 'latency_ms': 3.0, 'jitter_ms': 1.0,
+        'target_lag_periods': 1, 'mass_scale': 0.9,
         'ground_stiffness': 80000.0, 'ground_damping': 50.0, 'friction': 0.6,
         'imu_noise_rad': 0.01}
 

@@ -75,6 +75,8 @@ def test_reset_forgets_the_commands_in_flight():
     ({'control_period_s': 0.02}, ['control_period=0.02', '[0.0005, 0.01] s']),
     ({'latency_s': -0.001}, ['latency=-0.001']),
     ({'jitter_s': float('nan')}, ['jitter=nan']),
+    ({'target_lag_periods': -1}, ['target_lag_periods=-1', '[0, 10]']),
+    ({'target_lag_periods': 1.5}, ['target_lag_periods=1.5']),
 ])
 def test_bad_timing_is_refused_naming_the_value_and_range(kwargs, words):
     with pytest.raises(ValueError) as error:
@@ -153,3 +155,22 @@ def test_model_error_and_noise_change_the_run_and_are_seeded():
     noisy = ModelError(imu_noise_rad=0.01)
     assert np.array_equal(run(noisy, seed=3), run(noisy, seed=3))
     assert not np.array_equal(run(noisy, seed=3), run(noisy, seed=4))
+
+
+@pytest.mark.parametrize('lag', [1, 3])
+def test_the_controller_gets_the_cpg_targets_exactly_the_lag_later(lag):
+    # With every controller gain zero the body's motion does not depend on the targets, so the
+    # CPG sees the same feedback with and without the lag: the lagged run's targets at tick n
+    # are the plain run's at n - lag (the first tick's until then).
+    from biped_sim.terrain import TerrainSpec
+    from gait_tools.harness import ClosedLoop
+    limp = {'cpg_node': {}, 'posture_controller_node': {
+        name: 0.0 for name in ('hip_kp', 'hip_kd', 'knee_kp', 'knee_kd', 'ankle_kp',
+                               'ankle_kd', 'ankle_trunk_kp', 'ankle_trunk_kd', 'hip_roll_kp',
+                               'hip_roll_kd', 'ankle_roll_kp', 'ankle_roll_kd',
+                               'limit_stiffness', 'safe_damping')}}
+    plain, lagged = (ClosedLoop(limp, TerrainSpec(), timing=LoopTiming(
+        target_lag_periods=n)).run(0.2, record=True)['trace']['targets'] for n in (0, lag))
+    assert np.array_equal(lagged[lag:], plain[:-lag])
+    assert np.array_equal(lagged[:lag], np.repeat(plain[:1], lag, axis=0))
+    assert np.abs(np.diff(plain, axis=0)).max() > 1e-4    # targets that move, not constants
