@@ -495,6 +495,19 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
              timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.001)),
     Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
              model=ModelError(friction=1.0)),
+    # The realtime graph on a 2-core machine (docs/robot_timing.md): the controller answers a
+    # state with the targets of the previous one; command latency p50 about 1.3 ms, p99 3 ms
+    # (EventsExecutor) or 2.4 / 4.4 ms (SingleThreadedExecutor). It falls after 15-60 s, so
+    # these rollouts run 40 s whatever the search's duration.
+    Scenario('level_realtime_5ms', TerrainSpec(), duration_s=40.0,
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.0025,
+                               target_lag_periods=1)),
+    Scenario('level_realtime_5ms_slow', TerrainSpec(), duration_s=40.0,
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.002, jitter_s=0.0025,
+                               target_lag_periods=1)),
+    Scenario('level_realtime_2ms', TerrainSpec(), duration_s=40.0,
+             timing=LoopTiming(control_period_s=0.002, latency_s=0.001, jitter_s=0.002,
+                               target_lag_periods=1)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
