@@ -147,13 +147,13 @@ def _options(*argv):
     return dict(line.split('=', 1) for line in buffer.getvalue().splitlines())
 
 
-def test_realtime_walks_at_a_5_ms_period_unless_told_otherwise():
+def test_realtime_walks_at_a_3_ms_period_unless_told_otherwise():
     # sync keeps the preset's period (empty: the simulator's parameter stands)
     assert _options()['control_period'] == "''"
     assert float(_options('--mode', 'realtime')['control_period']) == \
-        walk_options.REALTIME_CONTROL_PERIOD_S == 0.005
-    assert float(_options('--mode', 'realtime', '--control-period', '0.002')
-                 ['control_period']) == 0.002
+        walk_options.REALTIME_CONTROL_PERIOD_S == 0.003
+    assert float(_options('--mode', 'realtime', '--control-period', '0.005')
+                 ['control_period']) == 0.005
 
 
 @pytest.mark.parametrize('seconds', [0.1, 1.0, 3.0])

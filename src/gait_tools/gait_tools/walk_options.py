@@ -34,11 +34,13 @@ BAG_BYTES_PER_SIM_SECOND = 2.9e6
 MAX_DURATION_S = 1e6
 
 MODES = ('sync', 'realtime')
-#: The control period of a realtime walk unless --control-period says otherwise [s]: a 200 Hz
-#: loop, as many robots close. At 1 ms the graph cannot keep up on a 2-core machine (its sync
-#: run is 0.45-0.84 x real time, 0.29-0.62 x with the recorder, bench/perf.py); at 5 ms it
-#: runs 1.5-3.7 x, so every period gets its command.
-REALTIME_CONTROL_PERIOD_S = 0.005
+#: The control period of a realtime walk unless --control-period says otherwise [s]: a 333 Hz
+#: loop. At 1 ms the graph cannot keep up on a 2-core machine (its sync run is 0.45-0.84 x real
+#: time, bench/perf.py), at 2 ms it keeps up only with the EventsExecutor. At 5 ms the
+#: controller's targets, which answer the previous state in realtime mode, are 5 ms old, and
+#: the default falls within 15-60 s (in process too: gait_eval --control-period 0.005
+#: --target-lag-periods 1). At 3 ms it walks (docs/robot_timing.md).
+REALTIME_CONTROL_PERIOD_S = 0.003
 MAX_COMMAND_DELAY_PERIODS = 100
 
 # Which terrains read each terrain option; given for another terrain, it is refused.

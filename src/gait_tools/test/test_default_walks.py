@@ -22,6 +22,8 @@ from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from gait_tools.gait_eval import DEFAULT_PRESET
 from gait_tools.harness import ClosedLoop, load_preset
+from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S, LoopTiming
+from gait_tools.walk_options import REALTIME_CONTROL_PERIOD_S
 
 DURATION_S = 10.0
 #: The walking target of the README is 0.10 m/s. 20 % below it still is walking (the 10 s
@@ -60,8 +62,16 @@ LIMP = {'cpg_node': {}, 'posture_controller_node': {
                            'safe_damping')}}
 
 
-def run_level(preset, duration_s=DURATION_S):
-    return ClosedLoop(preset, TerrainSpec()).run(duration_s, record=True)
+#: The realtime graph (scripts/walk --mode realtime) as the harness models it: its control
+#: period, the command latency the EventsExecutor's graph measures on 2 cores (p50 1.1-1.3 ms,
+#: p99 2-2.6 ms, docs/robot_timing.md: here 1 ms + U(0, 2 ms)) and the CPG targets one period
+#: old (the controller answers a state with the newest targets it has).
+REALTIME_GRAPH = LoopTiming(control_period_s=REALTIME_CONTROL_PERIOD_S, latency_s=0.001,
+                            jitter_s=0.002, target_lag_periods=1)
+
+
+def run_level(preset, duration_s=DURATION_S, timing=LoopTiming()):
+    return ClosedLoop(preset, TerrainSpec(), timing=timing).run(duration_s, record=True)
 
 
 def gait_faults(result) -> list[str]:
@@ -69,7 +79,8 @@ def gait_faults(result) -> list[str]:
     faults = []
     if result['fell']:
         faults.append(f"fell at {result['fall_time_s']} s")
-    if result['sim_time_s'] < DURATION_S - 1e-9:
+    # a run ends at its last whole control period (10 s at 3 ms: 9.999 s)
+    if result['sim_time_s'] <= DURATION_S - CONTROL_PERIOD_RANGE_S[1]:
         faults.append(f"the run ended at {result['sim_time_s']} s")
     speed = result['mean_speed_mps']
     if not speed >= MIN_SPEED_MPS:
@@ -105,6 +116,13 @@ def gait_faults(result) -> list[str]:
 
 def test_default_preset_walks_level_ground():
     result = run_level(load_preset(DEFAULT_PRESET))
+    faults = gait_faults(result)
+    summary = {k: v for k, v in result.items() if k not in ('trace', 'touchdowns')}
+    assert faults == [], f'{faults}; {summary}'
+
+
+def test_default_preset_walks_level_ground_in_the_realtime_graphs_timing():
+    result = run_level(load_preset(DEFAULT_PRESET), timing=REALTIME_GRAPH)
     faults = gait_faults(result)
     summary = {k: v for k, v in result.items() if k not in ('trace', 'touchdowns')}
     assert faults == [], f'{faults}; {summary}'
