@@ -4,7 +4,7 @@
     source scripts/env.sh && python bench/perf.py [--graph-seconds S] [--realtime-seconds S]
                                                   [--search-seconds S] [--preset NAME]
                                                   [--executor single|events]
-    python bench/perf.py --graph-only --executors single,events --repeat 3 [--no-bag]  # A/B
+    python bench/perf.py --graph-only --executors single,events,composed --repeat 3 [--no-bag]
 
 Prints one table:
  1. raw MuJoCo step rate of the model (mj_step alone) and BipedSim ticks/s with the ground;
@@ -101,8 +101,10 @@ def _cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control_period=None):
-    """scripts/walk into `out` (without the recorder unless `bag`); the CPU % of each node.
+def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control_period=None,
+             composed=False):
+    """scripts/walk into `out` (without the recorder unless `bag`; with `composed` the three
+    loop nodes in one process, composed_graph); the CPU % of each node process.
 
     CPU % over the stepping only: from the simulator's `graph ready; stepping` line to the last
     poll (every 0.5 s) at which the simulator was still running, so start-up and shutdown are
@@ -114,10 +116,12 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control
                              str(seconds), '--preset', preset, '--mode', mode,
                              '--no-report' if bag else '--no-bag',
                              *([] if control_period is None else
-                               ['--control-period', str(control_period)])],
+                               ['--control-period', str(control_period)]),
+                             *(['--composed'] if composed else [])],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             env=env)
-    sim_log = Path(out) / 'logs' / 'biped_sim_node.log'
+    sim = SIM_PROCESS[composed]
+    sim_log = Path(out) / 'logs' / f'{sim}.log'
     first = last = None   # (time, {node: cpu seconds}) at the start of stepping and lately
     while proc.poll() is None:
         # the nodes are the walk script's children (scripts/run execs the node itself)
@@ -127,12 +131,12 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control
             try:
                 cmd = Path(f'/proc/{pid}/cmdline').read_bytes().split(b'\0')
                 name = next((Path(c.decode()).name for c in cmd
-                             if c.decode().endswith('_node')), None)
+                             if c.decode().endswith(('_node', 'composed_graph'))), None)
                 if name is not None:
                     cpu[name] = _cpu_seconds(pid)
             except OSError:
                 pass
-        if 'biped_sim_node' in cpu:
+        if sim in cpu:
             if first is None and sim_log.exists() and 'stepping' in sim_log.read_text():
                 first = (now, cpu)
             elif first is not None:
@@ -147,15 +151,20 @@ def run_walk(out, seconds, preset, mode='sync', executor=None, bag=True, control
             for name in last[1] if name in first[1]}
 
 
-def log_timing(out, period=0.001):
+#: the process whose log holds the simulator's lines: separate nodes, or composed
+SIM_PROCESS = {False: 'biped_sim_node', True: 'composed_graph'}
+
+
+def log_timing(out, period=0.001, composed=False):
     """RTF and ticks/s of a run from the simulator's last line (wall time from its first step).
 
     For runs without a bag; start-up is excluded (the clock starts at the first step), the
     first ticks' discovery stragglers are not."""
-    text = (Path(out) / 'logs' / 'biped_sim_node.log').read_text()
+    log = Path(out) / 'logs' / f'{SIM_PROCESS[composed]}.log'
+    text = log.read_text()
     match = re.search(r'([0-9.]+) s of sim time in ([0-9.]+) s of wall time', text)
     if match is None:
-        raise RuntimeError(f'no timing line in {out}/logs/biped_sim_node.log')
+        raise RuntimeError(f'no timing line in {log}')
     sim_s, wall_s = float(match.group(1)), float(match.group(2))
     timing = {'rtf': sim_s / wall_s, 'ticks_per_s': sim_s / period / wall_s}
     found = re.findall(r'; ([0-9]+) of ([0-9]+) control periods .* \(([0-9]+) stepped late',
@@ -238,26 +247,31 @@ def load() -> str:
 
 
 def graph_ab(args) -> int:
-    """Only the sync graph at 1 ms, for each executor in turn, `--repeat` rounds."""
+    """Only the sync graph at 1 ms, for each executor in turn, `--repeat` rounds; `composed`:
+    the three loop nodes in one process on the EventsExecutor (scripts/walk --composed)."""
     kinds = [k.strip() for k in args.executors.split(',') if k.strip()]
-    nodes = NODES if args.bag else NODES[:3]
     print(f"sync graph at 1 ms, {'with' if args.bag else 'without'} the recorder",
           file=sys.stderr)
-    print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick: '
-          + ', '.join(nodes) + ' [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
+    print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick of each '
+          'process [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
     for round_ in range(1, args.repeat + 1):
         for kind in kinds:
+            composed = kind == 'composed'
+            nodes = ((SIM_PROCESS[True],) + NODES[3:] if composed else NODES)
+            nodes = nodes if args.bag else nodes[:1 if composed else 3]
             with tempfile.TemporaryDirectory() as tmp:
                 before = os.getloadavg()[0]
                 out = Path(tmp) / 'sync'
-                cpu = run_walk(out, args.graph_seconds, args.preset, executor=kind,
-                               bag=args.bag)
-                timing = bag_timing(out / 'bag') if args.bag else log_timing(out)
+                cpu = run_walk(out, args.graph_seconds, args.preset,
+                               executor='events' if composed else kind, bag=args.bag,
+                               composed=composed)
+                timing = (bag_timing(out / 'bag') if args.bag
+                          else log_timing(out, composed=composed))
                 per_tick = {n: 1e3 * cpu.get(n, float('nan')) / 100.0 / timing['ticks_per_s']
                             for n in nodes}
                 print(f"| {round_} | {kind} | {before:.2f} | {timing['rtf']:.2f} | "
                       f"{timing['ticks_per_s']:,.0f} | "
-                      + ', '.join(f'{per_tick[n]:.2f}' for n in nodes)
+                      + ', '.join(f'{n} {per_tick[n]:.2f}' for n in nodes)
                       + f' | {sum(per_tick.values()):.2f} |', flush=True)
     return 0
 
@@ -283,12 +297,13 @@ def main(argv=None) -> int:
     parser.add_argument('--period-seconds', type=float, default=5.0)
     parser.add_argument('--executor', default=None, choices=('single', 'events'),
                         help="node_support's executor for every graph run (default: "
-                             "$NODE_SUPPORT_EXECUTOR, else single)")
+                             "$NODE_SUPPORT_EXECUTOR, else events)")
     parser.add_argument('--graph-only', action='store_true',
                         help='only the sync graph at 1 ms (RTF, ticks/s, CPU per tick), '
                              'once per executor in --executors, --repeat rounds')
-    parser.add_argument('--executors', default='single,events',
-                        help='with --graph-only: comma-separated executors, alternated')
+    parser.add_argument('--executors', default='single,events,composed',
+                        help='with --graph-only: comma-separated executors (single, events, '
+                        'or composed: one process on the EventsExecutor), alternated')
     parser.add_argument('--repeat', type=int, default=1)
     parser.add_argument('--no-bag', dest='bag', action='store_false',
                         help='with --graph-only: the three nodes without the recorder')

@@ -597,6 +597,12 @@ STARTUP_CASES = {
     'controller_threshold_cross_check': ('posture_controller', 'posture_controller_node',
                                          ['-p', 'stance_threshold_off:=9.0'],
                                          ['stance_threshold_off', '9.0', '5.0']),
+    # the composed graph (its three nodes in one process): a node built after others
+    'composed_sim_out_of_range': ('gait_tools', 'composed_graph', ['-p', 'slope_deg:=45.0'],
+                                  ['slope_deg', '45.0', '-30.0', '30.0']),
+    'composed_controller_from_file': ('gait_tools', 'composed_graph',
+                                      ('posture_controller_node', {'knee_kp': -1.0}),
+                                      ['knee_kp', '-1.0', '0.0', '10000.0']),
     # the params-file path of every node
     'file_cpg_out_of_range': ('cpg_generator', 'cpg_node', ('cpg_node', {'tonic_input': 99.0}),
                               ['tonic_input', '99.0', '0.0', '50.0']),

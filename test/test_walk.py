@@ -1,6 +1,7 @@
 """The main job end to end: scripts/walk runs the three nodes and the recorder as processes.
 
-- the recorded joint trajectory equals the in-process harness's (graph == harness);
+- the recorded joint trajectory equals the in-process harness's (graph == harness), also with
+  the three loop nodes composed in one process (--composed);
 - two sync runs are identical;
 - the bag holds exactly one message per tick on every topic; the report's summary agrees
   with gait_eval's;
@@ -64,9 +65,23 @@ def graph_run(tmp_path_factory):
 def test_graph_trajectory_equals_the_harness(graph_run):
     """The whole 10 s: every tick of the graph against every tick of the harness."""
     out, _ = graph_run
-    series = read_walk(out / 'bag')
-    harness = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(GRAPH_SECONDS,
-                                                                          record=True)
+    assert_equals_the_harness(out / 'bag', GRAPH_SECONDS)
+
+
+def test_the_composed_graph_equals_the_harness(ros_env, tmp_path):
+    """scripts/walk --composed: the three loop nodes in one process, the same run."""
+    seconds = 2.0
+    result = walk(ros_env, tmp_path / 'run', '--composed', '--duration', str(seconds),
+                  '--no-report')
+    assert result.returncode == 0, result.stderr[-3000:]
+    logs = sorted(p.name for p in (tmp_path / 'run' / 'logs').iterdir())
+    assert logs == ['composed_graph.log', 'recorder_node.log'], logs
+    assert_equals_the_harness(tmp_path / 'run' / 'bag', seconds)
+
+
+def assert_equals_the_harness(bag, seconds):
+    series = read_walk(bag)
+    harness = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(seconds, record=True)
     trace = harness['trace']
     # The harness stops at a fall and the graph walks on: a fall on either side would leave
     # part of the run uncompared, so neither may fall, and both must have every tick.
@@ -74,7 +89,8 @@ def test_graph_trajectory_equals_the_harness(graph_run):
     fell = np.flatnonzero(series.fallen)
     assert fell.size == 0, \
         f'the graph fell at {series.status_t[fell[0]]} s: {series.fall_reason[fell[0]]}'
-    expected_ns = np.arange(TICKS) * TICK_NS
+    ticks = int(round(seconds * 1e9 / TICK_NS)) + 1
+    expected_ns = np.arange(ticks) * TICK_NS
     assert np.array_equal(trace['time_ns'], expected_ns), len(trace['time_ns'])
     # Same cores, same float64 arithmetic, CDR carries float64 exactly: identical when this
     # was written (difference 0.0); the 1e-6 bound allows for last-digit noise only.
@@ -85,7 +101,7 @@ def test_graph_trajectory_equals_the_harness(graph_run):
             ('trunk position', series.odom_t, series.trunk_position, trace['trunk'])):
         first = first_per_stamp(stamps)
         assert np.array_equal(np.round(stamps[first] * 1e9).astype(np.int64), expected_ns), \
-            f'{label}: {len(first)} stamps, not the {TICKS} ticks'
+            f'{label}: {len(first)} stamps, not the {ticks} ticks'
         difference = np.abs(graph[first] - ours).max()
         assert difference < 1e-6, f'max {label} difference {difference}'
 

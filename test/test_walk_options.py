@@ -132,8 +132,9 @@ def test_the_options_reach_the_shell_as_assignments():
     values = dict(line.split('=', 1) for line in buffer.getvalue().splitlines())
     assert set(values) == {'terrain', 'slope_deg', 'transition_m', 'roughness', 'seed',
                            'duration', 'preset', 'preset_file', 'mode', 'control_period',
-                           'command_delay_periods', 'out', 'report', 'bag'}
+                           'command_delay_periods', 'out', 'report', 'bag', 'composed'}
     assert values['slope_deg'] == '-5.0' and values['roughness'] == '0.0'
+    assert values['composed'] == '0'
     assert values['out'].startswith('/tmp/walk-options-test/')
     assert not Path('/tmp/walk-options-test').exists()   # checked, not created
 

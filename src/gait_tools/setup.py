@@ -24,6 +24,7 @@ setup(
             'recorder_node = gait_tools.recorder_node:main',
             'topic_echo = gait_tools.topic_echo:main',
             'bag_info = gait_tools.bag_info:main',
+            'composed_graph = gait_tools.composed_graph:main',
         ],
     },
 )

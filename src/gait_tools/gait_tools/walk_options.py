@@ -108,6 +108,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help='record, but write no report')
     parser.add_argument('--no-bag', dest='bag', action='store_false',
                         help='the three nodes alone: no recorder, so no bag and no report')
+    parser.add_argument('--composed', action='store_true',
+                        help='the three loop nodes in one process on one executor '
+                        '(gait_tools composed_graph) instead of three; the recorder stays apart')
     return parser
 
 

@@ -47,7 +47,7 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 import rclpy
@@ -106,30 +106,35 @@ DRAIN_QUIET_S = 0.5
 DRAIN_LIMIT_S = 20.0
 
 
-def spin(node, until: Callable[[], bool] | None = None, stop: StopRequest | None = None,
+def spin(nodes, until: Callable[[], bool] | None = None, stop: StopRequest | None = None,
          drain: Callable[[], int] | None = None) -> None:
-    """Process `node`'s callbacks until rclpy shuts down, `stop` is set or `until()` is true.
+    """Process the callbacks of `nodes` (one node, or several in one executor) until rclpy
+    shuts down, `stop` is set or `until()` is true.
 
     With `drain` (a count of work done, e.g. messages written), callbacks go on being processed
     after that until the count has stood still for DRAIN_QUIET_S (at most DRAIN_LIMIT_S): what
     was already queued for the node when it was told to stop is not lost."""
-    executor = make_executor(node.context)
-    executor.add_node(node)
+    nodes = list(nodes) if isinstance(nodes, (list, tuple)) else [nodes]
+    context = nodes[0].context
+    executor = make_executor(context)
+    for node in nodes:
+        executor.add_node(node)
     try:
-        while rclpy.ok(context=node.context) and not stop \
+        while rclpy.ok(context=context) and not stop \
                 and not (until is not None and until()):
             executor.spin_once(timeout_sec=0.1)
         if drain is not None:
-            _drain(executor, node, drain)
+            _drain(executor, context, drain)
     finally:
-        executor.remove_node(node)
+        for node in nodes:
+            executor.remove_node(node)
         executor.shutdown()
 
 
-def _drain(executor, node, progress: Callable[[], int]) -> None:
+def _drain(executor, context, progress: Callable[[], int]) -> None:
     now = time.monotonic()
     deadline, quiet_since, last = now + DRAIN_LIMIT_S, now, progress()
-    while rclpy.ok(context=node.context) and now < deadline \
+    while rclpy.ok(context=context) and now < deadline \
             and now - quiet_since < DRAIN_QUIET_S:
         executor.spin_once(timeout_sec=0.02)
         now = time.monotonic()
@@ -207,15 +212,28 @@ def run_node(make_node: Callable[[], object], name: str, args=None,
     a `close()` method (the recorder: finalise the bag) has it called before the teardown's
     deadline starts. The rest of the teardown is bounded (see :class:`Teardown`).
     """
+    run_nodes([make_node], name, args, done=None if done is None else
+              (lambda nodes: done(nodes[0])))
+
+
+def run_nodes(makers: Sequence[Callable[[], object]], name: str, args=None,
+              done: Callable[[list], bool] | None = None) -> NoReturn:
+    """:func:`run_node` for several nodes in one process on one executor (rclpy's way to
+    compose Python nodes): built in the order of `makers`, spun together until a signal or
+    `done(nodes)`, each drained, closed and destroyed. A start-up parameter rejected by any of
+    them is reported as `<name>: error: ...` (exit 2), after the nodes built so far are
+    destroyed."""
     stop = install_stop_handlers()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    node, status = None, EXIT_OK
+    nodes, status = [], EXIT_OK
     try:
-        node = make_node()
-        spin(node, until=None if done is None else (lambda: done(node)), stop=stop,
-             drain=getattr(node, 'drain_progress', None))
+        for make_node in makers:
+            nodes.append(make_node())
+        drains = [node.drain_progress for node in nodes if hasattr(node, 'drain_progress')]
+        spin(nodes, until=None if done is None else (lambda: done(nodes)), stop=stop,
+             drain=(lambda: sum(d() for d in drains)) if drains else None)
         if stop:
-            node.get_logger().info(
+            nodes[0].get_logger().info(
                 f'{signal.Signals(stop.signal).name} received: shutting down')
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -227,14 +245,16 @@ def run_node(make_node: Callable[[], object], name: str, args=None,
         status = EXIT_ERROR
     for sig in STOP_SIGNALS:   # a late second signal must not interrupt the clean-up
         signal.signal(sig, signal.SIG_IGN)
-    if node is not None and hasattr(node, 'close'):
-        try:
-            node.close()
-        except Exception:
-            traceback.print_exc()
-            status = EXIT_ERROR
+    for node in nodes:
+        if hasattr(node, 'close'):
+            try:
+                node.close()
+            except Exception:
+                traceback.print_exc()
+                status = EXIT_ERROR
     teardown = Teardown(name, status, TEARDOWN_LIMIT_S)
-    if node is not None:
-        teardown.run('destroy_node', node.destroy_node)
+    for node in nodes:
+        teardown.run('destroy_node' if len(nodes) == 1 else f'destroy_node of {node.get_name()}',
+                     node.destroy_node)
     teardown.run('rclpy shutdown', rclpy.try_shutdown)
     teardown.exit()
