@@ -453,6 +453,18 @@ def random_world(k: int) -> Scenario:
     return Scenario(f'random_{k}', TerrainSpec(), timing=timing, model=model)
 
 
+def realtime_graph(name: str, period_s: float, latency_s: float, jitter_s: float) -> Scenario:
+    """Level ground for 40 s in the realtime graph's timing (docs/robot_timing.md): control
+    period `period_s`, command latency latency_s + U(0, jitter_s), and the controller answering
+    each state with the CPG targets of the previous one (in realtime mode it takes the newest
+    it has). The graph on 2 cores measures p50 about 1.2 ms, p99 2.6-3 ms with the
+    EventsExecutor, 2.4 / 4.4 ms with the SingleThreadedExecutor at 5 ms; it fell after
+    15-60 s, hence 40 s whatever the search's duration."""
+    return Scenario(name, TerrainSpec(), duration_s=40.0,
+                    timing=LoopTiming(control_period_s=period_s, latency_s=latency_s,
+                                      jitter_s=jitter_s, target_lag_periods=1))
+
+
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('level', TerrainSpec()),
     Scenario('slope_down_up', TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=0.6)),
@@ -495,19 +507,17 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
              timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.001)),
     Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
              model=ModelError(friction=1.0)),
-    # The realtime graph on a 2-core machine (docs/robot_timing.md): the controller answers a
-    # state with the targets of the previous one; command latency p50 about 1.3 ms, p99 3 ms
-    # (EventsExecutor) or 2.4 / 4.4 ms (SingleThreadedExecutor). It falls after 15-60 s, so
-    # these rollouts run 40 s whatever the search's duration.
-    Scenario('level_realtime_5ms', TerrainSpec(), duration_s=40.0,
-             timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.0025,
-                               target_lag_periods=1)),
-    Scenario('level_realtime_5ms_slow', TerrainSpec(), duration_s=40.0,
-             timing=LoopTiming(control_period_s=0.005, latency_s=0.002, jitter_s=0.0025,
-                               target_lag_periods=1)),
-    Scenario('level_realtime_2ms', TerrainSpec(), duration_s=40.0,
-             timing=LoopTiming(control_period_s=0.002, latency_s=0.001, jitter_s=0.002,
-                               target_lag_periods=1)),
+    # The realtime graph (realtime_graph): EventsExecutor-like latency at 5, 3 and 2 ms, and
+    # SingleThreadedExecutor-like latency at 5 ms.
+    realtime_graph('level_realtime_5ms', 0.005, 0.001, 0.0025),
+    realtime_graph('level_realtime_5ms_slow', 0.005, 0.002, 0.0025),
+    realtime_graph('level_realtime_3ms', 0.003, 0.0012, 0.002),
+    realtime_graph('level_realtime_2ms', 0.002, 0.001, 0.002),
+    # Two corners of the robot table (docs/robot_timing.md) taken alone.
+    Scenario('level_latency5', TerrainSpec(),
+             timing=LoopTiming(latency_s=0.005, jitter_s=0.001)),
+    Scenario('level_stiff8', TerrainSpec(),
+             model=ModelError(ground_stiffness=8 * _THESIS_STIFFNESS)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
