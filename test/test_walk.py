@@ -200,6 +200,31 @@ def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
     assert summary['topics']['/joint_states']['count'] > 1000
 
 
+def test_a_walk_whose_output_reader_is_gone_leaves_no_processes(tmp_path, ros_env):
+    """The terminal or pipe reading scripts/walk goes away (a closed ssh session, `| head`):
+    its next write fails and it ends, and its nodes end with it instead of running on."""
+    out = tmp_path / 'orphaned'
+    proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
+                             '--no-report'], env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    log = out / 'logs' / 'biped_sim_node.log'
+    while time.monotonic() < deadline:
+        if log.exists() and 'progress:' in log.read_text():
+            break
+        time.sleep(0.2)
+    else:
+        proc.kill()
+        pytest.fail('the walk never made progress')
+    started = descendants(proc.pid)
+    for node in NODE_EXECUTABLES:
+        assert len(processes_running(started, node)) == 1, (node, started)
+    proc.stdout.close()
+    proc.stderr.close()   # the next progress line gets EPIPE
+    assert proc.wait(timeout=60) != 0
+    assert left_running(started) == []
+
+
 @pytest.mark.parametrize('package, executable, node_name', [
     ('biped_sim', 'biped_sim_node', 'biped_sim_node'),
     ('cpg_generator', 'cpg_node', 'cpg_node'),
