@@ -97,9 +97,11 @@ def test_ready_appears_only_once_its_writers_have_matched_the_readers(spawn, ros
 def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
     # A realtime node slower than its inputs must not work through a backlog: its inputs
     # keep the newest message only (node_support.qos), so a burst of 1000 states published
-    # faster than the node can answer them (publishing takes ~30 us, an answer ~0.5 ms) gets a
-    # fraction of the answers, the last one for the newest state. With sync mode's depth of
-    # 100 the same burst gets at least 100 answers.
+    # faster than the node can answer them (publishing takes ~30 us, an answer 0.2-0.5 ms)
+    # gets answers that skip states, the last one for the newest state. With sync mode's
+    # depth of 100 the node would end the burst answering its last 100 states one by one (a
+    # run of 100 consecutive stamps); how many answers the skipping gives depends on the
+    # executor's speed (about 100 with the EventsExecutor).
     spawn(NODE + ['--ros-args', '-p', 'mode:=realtime'])
     driver = Driver(ros_node)
     for _ in range(50):   # the wrenches first; realtime pairs a joint state with the newest
@@ -122,4 +124,9 @@ def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
     spin_until(ros_node, lambda: False, timeout=0.5)
     answers = [stamp(m) for m in driver.targets if stamp(m) > 0]
     assert answers == sorted(answers)
-    assert len(answers) < 100, f'{len(answers)} answers to a burst of {burst}: a backlog'
+    assert len(answers) < burst // 2, f'{len(answers)} answers to a burst of {burst}'
+    consecutive = longest = 0
+    for a, b in zip(answers, answers[1:]):
+        consecutive = consecutive + 1 if b - a == 1_000_000 else 0
+        longest = max(longest, consecutive)
+    assert longest < 20, f'{longest + 1} consecutive states answered one by one: a backlog'
