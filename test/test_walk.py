@@ -173,8 +173,10 @@ def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):
     assert np.array_equal(t1[:n], t2) and np.array_equal(first[:n], second)
 
 
-def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
-    out = tmp_path / 'interrupted'
+def walking(out, ros_env):
+    """A long scripts/walk into `out`, once it shows progress: (its Popen, its process tree
+    with the four nodes in it). The tree is taken while it stands: looking for OUT in command
+    lines afterwards would miss the nodes (only the recorder's names it)."""
     proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
                              '--no-report'], env=ros_env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
@@ -187,11 +189,15 @@ def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
     else:
         proc.kill()
         pytest.fail('the walk never made progress')
-    # the walk's process tree now, while it stands, with the four nodes in it (looking for
-    # OUT in command lines afterwards would miss them: only the recorder's names it)
     started = descendants(proc.pid)
     for node in NODE_EXECUTABLES:
         assert len(processes_running(started, node)) == 1, (node, started)
+    return proc, started
+
+
+def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
+    out = tmp_path / 'interrupted'
+    proc, started = walking(out, ros_env)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -203,22 +209,7 @@ def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
 def test_a_walk_whose_output_reader_is_gone_leaves_no_processes(tmp_path, ros_env):
     """The terminal or pipe reading scripts/walk goes away (a closed ssh session, `| head`):
     its next write fails and it ends, and its nodes end with it instead of running on."""
-    out = tmp_path / 'orphaned'
-    proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
-                             '--no-report'], env=ros_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    log = out / 'logs' / 'biped_sim_node.log'
-    while time.monotonic() < deadline:
-        if log.exists() and 'progress:' in log.read_text():
-            break
-        time.sleep(0.2)
-    else:
-        proc.kill()
-        pytest.fail('the walk never made progress')
-    started = descendants(proc.pid)
-    for node in NODE_EXECUTABLES:
-        assert len(processes_running(started, node)) == 1, (node, started)
+    proc, started = walking(tmp_path / 'orphaned', ros_env)
     proc.stdout.close()
     proc.stderr.close()   # the next progress line gets EPIPE
     assert proc.wait(timeout=60) != 0
