@@ -257,8 +257,8 @@ def graph_ab(args) -> int:
     for round_ in range(1, args.repeat + 1):
         for kind in kinds:
             composed = kind == 'composed'
-            nodes = ((SIM_PROCESS[True],) + NODES[3:] if composed else NODES)
-            nodes = nodes if args.bag else nodes[:1 if composed else 3]
+            nodes = ((SIM_PROCESS[True],) if composed else NODES[:3]) + \
+                (NODES[3:] if args.bag else ())
             with tempfile.TemporaryDirectory() as tmp:
                 before = os.getloadavg()[0]
                 out = Path(tmp) / 'sync'

@@ -106,15 +106,14 @@ DRAIN_QUIET_S = 0.5
 DRAIN_LIMIT_S = 20.0
 
 
-def spin(nodes, until: Callable[[], bool] | None = None, stop: StopRequest | None = None,
-         drain: Callable[[], int] | None = None) -> None:
-    """Process the callbacks of `nodes` (one node, or several in one executor) until rclpy
-    shuts down, `stop` is set or `until()` is true.
+def spin(nodes: Sequence, until: Callable[[], bool] | None = None,
+         stop: StopRequest | None = None, drain: Callable[[], int] | None = None) -> None:
+    """Process the callbacks of `nodes` (one executor for all) until rclpy shuts down, `stop`
+    is set or `until()` is true.
 
     With `drain` (a count of work done, e.g. messages written), callbacks go on being processed
     after that until the count has stood still for DRAIN_QUIET_S (at most DRAIN_LIMIT_S): what
     was already queued for the node when it was told to stop is not lost."""
-    nodes = list(nodes) if isinstance(nodes, (list, tuple)) else [nodes]
     context = nodes[0].context
     executor = make_executor(context)
     for node in nodes:

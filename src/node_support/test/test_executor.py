@@ -48,6 +48,6 @@ def test_timer_and_subscription_run_with_either_executor(context, monkeypatch, k
     node.create_timer(0.01, tick)
     import time
     deadline = time.monotonic() + 10.0
-    spin(node, until=lambda: len(received) >= 3 or time.monotonic() > deadline)
+    spin([node], until=lambda: len(received) >= 3 or time.monotonic() > deadline)
     node.destroy_node()
     assert len(received) >= 3, (kind, len(ticks), received)
