@@ -62,13 +62,15 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
-SEARCH_SPACE_VERSION = 11
+SEARCH_SPACE_VERSION = 12
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
 gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD searched as the
 natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11: steadiness
-weighs as much as speed, and moving without counted steps is no walk (rollout_score)."""
+weighs as much as speed, and moving without counted steps is no walk (rollout_score). v12: on
+the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
+faster one or one that never reaches the upslope loses as much (slope_rhythm_term)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -508,11 +510,12 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
              model=ModelError(friction=1.0)),
     # The realtime graph (realtime_graph): EventsExecutor-like latency at 5, 3 and 2 ms, and
-    # SingleThreadedExecutor-like latency at 5 ms.
+    # SingleThreadedExecutor-like latency at 5 and 3 ms (_slow).
     realtime_graph('level_realtime_5ms', 0.005, 0.001, 0.0025),
     realtime_graph('level_realtime_5ms_slow', 0.005, 0.002, 0.0025),
     realtime_graph('level_realtime_3ms', 0.003, 0.0012, 0.002),
     realtime_graph('level_realtime_2ms', 0.002, 0.001, 0.002),
+    realtime_graph('level_realtime_3ms_slow', 0.003, 0.001, 0.0025),
     # Two corners of the robot table (docs/robot_timing.md) taken alone.
     Scenario('level_latency5', TerrainSpec(),
              timing=LoopTiming(latency_s=0.005, jitter_s=0.001)),
@@ -568,7 +571,7 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     Walking: 2 p + 0.5 min(max(v - v_t, 0) / v_b, 1) + 2 p (1 - min(stride_cv / STEADY_CV, 1)),
              p = clip(v / v_t, 0, 1); steadiness counts only as far as the robot walks (p),
              so stepping in place earns nothing. Speed and steadiness weigh the same
-             (SPEED_WEIGHT, STEADY_WEIGHT).                                 in [0, 4.5]
+             (SPEED_WEIGHT, STEADY_WEIGHT); on a V, + slope_rhythm_term.    in [0, 6.5]
     Fall at t: FALL_SCORE + t / T + 0.5 clip(d / (v_t T), 0, 1)          in [-2, -0.5]
     No walk: scored as a fall at T (about -1): no fall but a mean speed below GATE_SPEED_MPS
     (standing still is a failure of a walking controller, or a search under hard timing
@@ -591,7 +594,32 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     score = SPEED_WEIGHT * progress
     score += 0.5 * min(max(speed - TARGET_SPEED_MPS, 0.0) / BONUS_SPEED_MPS, 1.0)
     score += STEADY_WEIGHT * progress * (1.0 - min(cv / STEADY_CV, 1.0))
-    return score
+    return score + slope_rhythm_term(result)
+
+
+SLOPE_RHYTHM_WEIGHT = 2.0
+"""Range of slope_rhythm_term, from a CPG clearly faster on the upslope to one clearly slower:
+as much as a steady stride is worth (STEADY_WEIGHT), since it is one of the thesis' results."""
+SLOPE_RHYTHM_SHIFT = 0.05
+"""The relative shift |f_down - f_up| / f_down at which slope_rhythm_term saturates."""
+
+
+def slope_rhythm_term(result: Mapping[str, Any]) -> float:
+    """Thesis Fig. 5.18 as a score: on a slope_down_up terrain (a result with segments) the
+    CPG slows on the upslope. SLOPE_RHYTHM_WEIGHT (1 + clip((f_down - f_up) / (s f_down), -1,
+    1)) / 2, s = SLOPE_RHYTHM_SHIFT: a 5 % slowdown earns the whole weight, a 5 % speed-up
+    nothing, the same rhythm on both slopes half the weight. A run that measures no upslope rhythm (it stops
+    short of the upslope or stands on it) earns nothing: stopping before the V must not pay.
+    0 on terrains without segments. Never negative, so a walk still scores above any fall.
+    """
+    if not result.get('segments'):
+        return 0.0
+    frequency = {s['name']: s['cpg_frequency_hz'] for s in result['segments']}
+    down, up = frequency.get('down'), frequency.get('up')
+    if not down or not up:
+        return 0.0
+    shift = min(max((down - up) / (SLOPE_RHYTHM_SHIFT * down), -1.0), 1.0)
+    return SLOPE_RHYTHM_WEIGHT * 0.5 * (1.0 + shift)
 
 
 WORST_SHARE = 0.25
@@ -732,8 +760,28 @@ def _tune_sqlite_connections() -> None:
     _SQLITE_TUNED = True
 
 
-def make_sampler(kind: str, seed: int, startup_trials: int):
-    """The optuna sampler: 'tpe' (multivariate, constant liar), 'random' or 'cmaes'."""
+CMAES_SIGMA0 = 0.1
+"""CMA-ES's initial step, as a share of each searched range (log ranges in log space): with a
+warm start, the first generations sample near the warm-start point. In 23 dimensions TPE's
+random start-up found nothing that walks in 267 trials (almost every random point falls), so
+a local search around a walking point needs the evolution strategy. (optuna deprecated
+CmaEsSampler's x0 and sigma0 in 4.9 for removal in 6; requirements pin 5.1.)"""
+
+
+def cmaes_start(point: Mapping[str, float], fixed: Mapping[str, float]) -> dict[str, float]:
+    """CMA-ES's first mean: `point`'s searched values (the names not in `fixed`), each name
+    the point lacks at the middle of its range (geometric for log ranges)."""
+    def middle(p: SearchParameter) -> float:
+        return math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high)
+    return {p.name: float(point.get(p.name, middle(p))) for p in SEARCH_SPACE
+            if p.name not in fixed}
+
+
+def make_sampler(kind: str, seed: int, startup_trials: int,
+                 x0: Mapping[str, float] | None = None):
+    """The optuna sampler: 'tpe' (multivariate, constant liar), 'random' or 'cmaes' (started
+    at `x0`, the warm-start point's searched values, with step CMAES_SIGMA0; at the middle of
+    the ranges without one)."""
     import optuna
     if kind == 'tpe':
         return optuna.samplers.TPESampler(seed=seed, multivariate=True, constant_liar=True,
@@ -741,12 +789,9 @@ def make_sampler(kind: str, seed: int, startup_trials: int):
     if kind == 'random':
         return optuna.samplers.RandomSampler(seed=seed)
     if kind == 'cmaes':
-        try:
-            import cmaes  # noqa: F401  (optuna's CmaEsSampler needs it)
-        except ImportError:
-            raise ValueError("sampler='cmaes' needs the 'cmaes' package, which is not "
-                             "importable here; use --sampler tpe") from None
-        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=startup_trials)
+        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=startup_trials,
+                                            x0=dict(x0) if x0 else None,
+                                            sigma0=CMAES_SIGMA0 if x0 else None)
     raise ValueError(f"sampler={kind!r} not one of ('tpe', 'random', 'cmaes')")
 
 
@@ -768,6 +813,7 @@ class WorkerJob:
     started: float
     quiet: bool
     fixed: dict
+    x0: dict | None = None  # where CMA-ES starts (the warm-start point's searched values)
 
 
 def _progress_callback(job: WorkerJob):
@@ -797,7 +843,7 @@ def run_worker(job: WorkerJob) -> int:
     warnings.simplefilter('ignore', OscillationConditionWarning)
     study = optuna.load_study(study_name=job.study, storage=make_storage(job.storage),
                               sampler=make_sampler(job.sampler, job.seed * 1000 + job.index,
-                                                   job.startup_trials))
+                                                   job.startup_trials, job.x0))
     timeout = None
     if job.timeout_s is not None:
         timeout = max(job.timeout_s - (time.time() - job.started), 0.0)
@@ -988,7 +1034,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f'sim time of each rollout [s] (new study: '
                         f'{DEFAULT_DURATION_S:g}; resumed: the study\'s)')
     parser.add_argument('--sampler', choices=('tpe', 'random', 'cmaes'), default='tpe',
-                        help="optuna sampler (tpe; 'cmaes' needs the cmaes package)")
+                        help="optuna sampler (tpe; 'cmaes' starts at the warm-start point: "
+                             'a local search around a walking gait)')
     parser.add_argument('--startup-trials', type=int, default=40,
                         help='random trials per worker before TPE models the results (40)')
     parser.add_argument('--warm-start', default=None, metavar='STUDY',
@@ -1116,6 +1163,7 @@ def main(argv=None) -> int:
     for key, value in settings.items():
         study.set_user_attr(key, value)
     done_before = len(study.trials)
+    queued: list[dict[str, float]] = []   # warm-start points, best first
     if args.warm_start and done_before == 0 and args.trials > 0:
         try:
             points = warm_start_points(storage, args.warm_start, args.warm_start_trials)
@@ -1125,12 +1173,14 @@ def main(argv=None) -> int:
             return 2
         for point in points:
             study.enqueue_trial({**point, **fixed})
+        queued += points
         print(f'gait_search: warm start: {len(points)} points of study {args.warm_start!r} '
               'queued', file=sys.stderr)
     if args.warm_start_preset and done_before == 0 and args.trials > 0:
         try:
-            study.enqueue_trial({**search_point_from_preset(load_preset(args.warm_start_preset)),
-                                 **fixed})
+            point = search_point_from_preset(load_preset(args.warm_start_preset))
+            study.enqueue_trial({**point, **fixed})
+            queued.insert(0, point)
         except (ValueError, KeyError) as exc:
             print(f'gait_search: error: --warm-start-preset {args.warm_start_preset}: {exc}',
                   file=sys.stderr)
@@ -1146,7 +1196,8 @@ def main(argv=None) -> int:
               file=sys.stderr, flush=True)
         jobs = [WorkerJob(k, args.storage, args.study, args.sampler, args.seed,
                           args.startup_trials, n, args.timeout, base, tuple(scenarios),
-                          args.duration, started, args.quiet, fixed)
+                          args.duration, started, args.quiet, fixed,
+                          cmaes_start(queued[0], fixed) if queued else None)
                 for k, n in enumerate(split_trials(args.trials, args.jobs)) if n > 0]
         stop = _StopSignals()
         try:

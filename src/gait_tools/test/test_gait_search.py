@@ -15,10 +15,11 @@ from cpg_generator.analysis import frequency_hz, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
 from gait_tools import gait_eval, gait_search
-from gait_tools.gait_search import (FALL_SCORE, SCENARIOS, SEARCH_SPACE, NotOscillating,
-                                    apply_overrides, cpg_from_search_point, preset_overrides,
-                                    pd_gains, pd_inertias, pd_point, preset_text, random_world,
-                                    rollout_score, search_point_from_preset, trial_score)
+from gait_tools.gait_search import (FALL_SCORE, SCENARIOS, SEARCH_SPACE, SLOPE_RHYTHM_WEIGHT,
+                                    NotOscillating, apply_overrides, cpg_from_search_point,
+                                    pd_gains, pd_inertias, pd_point, preset_overrides,
+                                    preset_text, random_world, rollout_score,
+                                    search_point_from_preset, slope_rhythm_term, trial_score)
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -58,6 +59,29 @@ def test_rollout_score_ranks_falls_and_standing_below_any_walk():
     steady_target = rollout_score(_result(False, 1.5, 10.0, cv=0.0), 10.0)
     irregular_fast = rollout_score(_result(False, 2.5, 10.0, cv=0.3), 10.0)
     assert steady_target == pytest.approx(4.0) and irregular_fast == pytest.approx(2.5)
+
+
+def _v_result(down_hz, up_hz, fell=False):
+    result = _result(fell, 1.0, 10.0, cv=0.02, fall_time=5.0 if fell else None)
+    result['segments'] = [{'name': 'down', 'cpg_frequency_hz': down_hz},
+                          {'name': 'up', 'cpg_frequency_hz': up_hz}]
+    return result
+
+
+def test_the_v_scores_a_cpg_slower_on_the_upslope_thesis_fig_5_18():
+    level = rollout_score(_result(False, 1.0, 10.0, cv=0.02), 10.0)
+    slower = rollout_score(_v_result(2.0, 1.9), 10.0)      # 5 % slower: the whole weight
+    same = rollout_score(_v_result(2.0, 2.0), 10.0)
+    faster = rollout_score(_v_result(2.0, 2.2), 10.0)
+    assert slower == pytest.approx(level + SLOPE_RHYTHM_WEIGHT)
+    assert same == pytest.approx(level + SLOPE_RHYTHM_WEIGHT / 2)
+    assert faster == pytest.approx(level)
+    assert slope_rhythm_term(_v_result(2.0, 1.95)) == pytest.approx(0.75 * SLOPE_RHYTHM_WEIGHT)
+    # never reaching the upslope (or standing on it) earns nothing; falls stay falls
+    assert slope_rhythm_term(_v_result(2.0, None)) == 0.0
+    assert slope_rhythm_term(_v_result(2.0, 0.0)) == 0.0
+    assert rollout_score(_v_result(2.0, 1.5, fell=True), 10.0) < 0.0 < faster
+    assert slope_rhythm_term(_result(False, 1.0, 10.0, cv=0.02)) == 0.0
 
 
 def test_trial_score_weighs_the_worst_quarter_as_much_as_the_mean():
@@ -309,3 +333,31 @@ def test_search_only_holds_the_other_parameters_at_the_presets_point(tmp_path):
     # --search-only needs the preset whose point holds the rest
     assert gait_search.main(TINY + ['--storage', storage, '--study', 'only2',
                                     '--search-only', 'knee_bandwidth']) == 2
+
+
+def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    searched = {'ankle_roll_damping_ratio': 0.04, 'uphill_hip_flexion_gain': 0.98}
+    # where the default's point lies in each range (0..1; log ranges in log space): far from
+    # the middle, where CMA-ES would start without a warm start
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'local', '--sampler',
+                                    'cmaes', '--startup-trials', '0',
+                                    '--search-only', ','.join(searched),
+                                    '--warm-start-preset', 'default']) == 0
+    trials = optuna.load_study(study_name='local', storage=storage).trials
+    assert len(trials) == 3
+    for trial in trials[1:]:            # the first is the warm-start point itself
+        for name, where in searched.items():
+            p = gait_search.SEARCH_SPACE_BY_NAME[name]
+            value = trial.params[name]
+            at = (math.log(value / p.low) / math.log(p.high / p.low) if p.log
+                  else (value - p.low) / (p.high - p.low))
+            assert abs(at - where) < 4 * gait_search.CMAES_SIGMA0, (name, value)
+
+
+def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():
+    start = gait_search.cmaes_start({'hip_bandwidth': 20.0}, {'knee_bandwidth': 30.0})
+    assert start['hip_bandwidth'] == 20.0 and 'knee_bandwidth' not in start
+    assert start['cpg_frequency_hz'] == pytest.approx(MIDDLE['cpg_frequency_hz'])
+    assert set(start) == {p.name for p in SEARCH_SPACE} - {'knee_bandwidth'}
