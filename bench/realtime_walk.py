@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -34,8 +35,17 @@ def one_run(out: Path, args, executor: str) -> dict:
     if args.no_bag:
         command.append('--no-bag')
     env = dict(os.environ, NODE_SUPPORT_EXECUTOR=executor)
-    proc = subprocess.run(command, capture_output=True, text=True, env=env)
-    text = proc.stdout + proc.stderr
+    # its own session, so a Ctrl-C reaches this script only, which passes exactly one SIGINT
+    # on: the walk then stops its nodes and finalises its bag (a second one, or a SIGKILL
+    # from subprocess.run, would cut that short)
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, env=env, start_new_session=True)
+    try:
+        text, _ = proc.communicate()
+    except KeyboardInterrupt:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate()
+        raise
     log = out / 'logs' / 'biped_sim_node.log'
     log_text = log.read_text() if log.exists() else ''
     row = {'command': f'NODE_SUPPORT_EXECUTOR={executor} scripts/walk ' + ' '.join(command[1:]),
@@ -61,9 +71,11 @@ def _cell(row: dict) -> str:
         return f"| {row['executor']} | {row['run']} | exit {row['status']} | | | | |"
     fell = 'no fall' if row['fall_s'] is None else f"fell at {row['fall_s']:.2f} s"
     p50, p99 = row.get('latency_ms', (float('nan'), float('nan')))
-    return (f"| {row['executor']} | {row['run']} | {fell} | {row['distance_m']:+.2f} | "
-            f"{row['speed_mps']:+.3f} | {100 * row.get('stale', float('nan')):.1f} % | "
-            f'{p50:.2f} / {p99:.2f} |')
+    # a fallen robot goes on moving on the ground: its distance says nothing about walking
+    distance, speed = (('', '') if row['fall_s'] is not None else
+                       (f"{row['distance_m']:+.2f}", f"{row['speed_mps']:+.3f}"))
+    return (f"| {row['executor']} | {row['run']} | {fell} | {distance} | {speed} | "
+            f"{100 * row.get('stale', float('nan')):.1f} % | {p50:.2f} / {p99:.2f} |")
 
 
 def main(argv=None) -> int:
@@ -79,24 +91,29 @@ def main(argv=None) -> int:
     print('| executor | run | result | distance [m] | speed [m/s] | periods without a fresh '
           'command | command latency p50 / p99 [ms] |')
     print('|---|---|---|---|---|---|---|')
+    interrupted = False
     with tempfile.TemporaryDirectory() as tmp:
-        for executor in args.executors.split(','):
-            for k in range(args.runs):
-                row = one_run(Path(tmp) / f'{executor}_{k}', args, executor)
-                row.update(executor=executor, run=k + 1)
-                rows.append(row)
-                print(_cell(row), flush=True)
+        try:
+            for executor in args.executors.split(','):
+                for k in range(args.runs):
+                    row = one_run(Path(tmp) / f'{executor}_{k}', args, executor)
+                    row.update(executor=executor, run=k + 1)
+                    rows.append(row)
+                    print(_cell(row), flush=True)
+        except KeyboardInterrupt:
+            interrupted = True
+            print('\ninterrupted (Ctrl-C): the walk under way was stopped; the runs done so far:')
     for executor in args.executors.split(','):
         mine = [r for r in rows if r['executor'] == executor and 'distance_m' in r]
         falls = sum(r['fall_s'] is not None for r in mine)
-        speeds = [r['speed_mps'] for r in mine]
+        speeds = [r['speed_mps'] for r in mine if r['fall_s'] is None]
         mean = sum(speeds) / len(speeds) if speeds else float('nan')
-        print(f'\n{executor}: {len(mine) - falls} of {args.runs} runs without a fall; mean '
-              f'speed {mean:.3f} m/s')
+        print(f'\n{executor}: {len(mine) - falls} of {len(mine)} runs without a fall; mean '
+              f'speed {mean:.3f} m/s (of the runs without a fall)')
     print('\ncommands:')
     for row in rows[:1] + [r for r in rows if r['run'] == 1][1:]:
         print(f"    {row['command']}")
-    return 0
+    return 130 if interrupted else 0
 
 
 if __name__ == '__main__':
