@@ -760,12 +760,14 @@ def _tune_sqlite_connections() -> None:
     _SQLITE_TUNED = True
 
 
-CMAES_SIGMA0 = 0.1
+CMAES_SIGMA0 = 0.05
 """CMA-ES's initial step, as a share of each searched range (log ranges in log space): with a
 warm start, the first generations sample near the warm-start point. In 23 dimensions TPE's
 random start-up found nothing that walks in 267 trials (almost every random point falls), so
-a local search around a walking point needs the evolution strategy. (optuna deprecated
-CmaEsSampler's x0 and sigma0 in 4.9 for removal in 6; requirements pin 5.1.)"""
+a local search around a walking point needs the evolution strategy; with a step of 0.1 none of
+85 trials around the default scored better than it (a walking point is a narrow optimum).
+(optuna deprecated CmaEsSampler's x0 and sigma0 in 4.9 for removal in 6; requirements pin
+5.1.)"""
 
 
 def cmaes_start(point: Mapping[str, float], fixed: Mapping[str, float]) -> dict[str, float]:
