@@ -8,10 +8,10 @@
   killed mid-walk;
 - a physics blow-up (huge torque limits and commands): reported, the robot reset, no NaN;
 - signals: SIGINT / SIGTERM to each node (exit 0, finalised bag), SIGTERM to scripts/walk
-  (exit 130, finalised bag, nothing left running), a node killed under scripts/walk (exit 1,
+  (exit 143, finalised bag, nothing left running), a node killed under scripts/walk (exit 1,
   the node named).
 
-The catalogue in the top-level README (section Reliability) lists every case with the test
+The catalogue in docs/reliability.md lists every case with the test
 that checks it.
 """
 from __future__ import annotations

@@ -26,7 +26,7 @@ from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
-# The topics of the walking graph and their types (the contract in DESIGN.md).
+# The topics of the walking graph and their types (the graph's topic contract, README.md).
 GRAPH_TOPICS: dict[str, str] = {
     '/joint_states': 'sensor_msgs/msg/JointState',
     '/imu': 'sensor_msgs/msg/Imu',

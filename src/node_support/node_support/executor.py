@@ -5,7 +5,7 @@ the environment variable NODE_SUPPORT_EXECUTOR=single selects rclpy's SingleThre
 (``events``, the default, or unset: EventsExecutor; anything else is refused like a bad
 start-up parameter, exit 2). The EventsExecutor dispatches from C++ and costs less than half
 the CPU per message: the SingleThreadedExecutor rebuilds its wait set in Python for every
-callback (`bench/perf.py`; README, Performance). In realtime mode that is latency: the
+callback (`bench/perf.py`; docs/performance.md). In realtime mode that is latency: the
 command answering a state arrives about twice as late with the SingleThreadedExecutor
 (docs/robot_timing.md).
 

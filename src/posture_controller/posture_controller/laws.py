@@ -29,7 +29,7 @@ the model:
    torque, which moves the centre of pressure toward the toe and pitches the body
    backward, as a person standing does. Taken literally in these axes the thesis sign
    adds to gravity's toppling stiffness m g h (about 5.5 N m/rad here) and the standing
-   robot falls (DESIGN.md: within 0.6 s).
+   robot falls (measured: within 0.6 s; test_trunk_sign_physics.py).
 
 The thesis' eq. 5.11 (theta_hat_a = theta_h + theta_k) belongs to its own joint
 conventions. In REP 103 axes the foot's pitch in the world is
