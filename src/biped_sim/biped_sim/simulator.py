@@ -23,7 +23,8 @@ from biped_sim.model import (HOME_KEYFRAME, JOINT_COUNT, JOINT_NAMES, SOLE_GEOMS
                              TRUNK_ANGULAR_VELOCITY_SENSOR, TRUNK_BODY, build_spec)
 from biped_sim.terrain import Terrain, TerrainSpec
 
-#: Default motor torque limits (N m) in JOINT_NAMES order, as the ctrlrange of biped.xml.
+#: Default motor torque limits (N m) in JOINT_NAMES order, as the ctrlrange of biped.xml. Not in
+#: the thesis, which states none: chosen for a robot of this size (biped_sim README, the joints).
 DEFAULT_TORQUE_LIMITS = (10.0, 10.0, 10.0, 5.0, 5.0, 10.0, 10.0, 10.0, 5.0, 5.0)
 #: Default fall thresholds. Standing, the trunk centre is 0.239 m above the ground; with a foot
 #: flat the 50 deg knee stop keeps the hip above 0.165 m, so the trunk centre stays above
