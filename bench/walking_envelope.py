@@ -3,7 +3,8 @@
 
     source scripts/env.sh
     python bench/walking_envelope.py [--preset default | --params FILE.yaml] [--jobs N]
-                                     [--quick] [--robot-only] [--latency-ms MS]
+                                     [--quick] [--robot-only | --ablation-only]
+                                     [--latency-ms MS]
                                      [--json OUT.json]
 
 Runs, on the preset (default: the 'default' preset that gait_eval and the nodes use):
@@ -20,6 +21,11 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
   control period of 1, 2, 5 ms with every latency of 0, 2, 5 ms, each without and with 1 ms
   of jitter; mass x0.85 and x1.15; ground stiffness x0.5, x1 and x8 of the thesis' 40000 N/m;
   friction 0.6 and 1.0; IMU noise 0.01 rad. --robot-only runs just these.
+
+- (not with --quick) the 10 deg V with each controller term beyond the thesis that acts on a
+  slope off in turn (uphill flexion, heading hold, ground pitch adaptation, slope lean), all of
+  them off, and the hip position feedback K_hp at 1, 1.5, 2 and 4. --ablation-only runs just
+  these.
 
 --latency-ms runs every case (the thesis preset's aside) with that command latency and 1 ms
 of jitter on top of its own.
@@ -45,6 +51,7 @@ from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools.robot_timing import LoopTiming, ModelError
 
 THESIS_STIFFNESS = ModelError().ground_stiffness
+CPG, CONTROLLER = 'cpg_node', 'posture_controller_node'
 
 PUSH_TIMES_S = (10.0, 10.13, 10.27, 10.4)
 PUSH_IMPULSES_NS = (0.2, 0.4, 0.6, 0.8, 1.0)
@@ -68,7 +75,7 @@ class Case:
     roughness_m: float = 0.0
     seed: int = 0
     push: tuple | None = None  # (time s, impulse N s, direction)
-    cpg_overrides: tuple = ()  # ((name, value), ...) applied to the preset's cpg_node
+    overrides: tuple = ()  # ((node, name, value), ...) applied to the preset
     control_period_s: float | None = None
     latency_ms: float = 0.0
     jitter_ms: float = 0.0
@@ -114,9 +121,9 @@ class Case:
             if getattr(self, name) != getattr(default, name):
                 parts.append(f'{flag} {getattr(self, name):g}')
         command = ' '.join(parts) + ' --json'
-        if self.cpg_overrides:
-            changed = ', '.join(f'{k}: {v}' for k, v in self.cpg_overrides)
-            command += f'   # with cpg_node {changed} (a copy of the preset file)'
+        if self.overrides:
+            changed = ', '.join(f'{node} {k}: {v}' for node, k, v in self.overrides)
+            command += f'   # with {changed} (in a copy of the preset file)'
         return command
 
 
@@ -165,15 +172,44 @@ def build_cases(preset: str, quick: bool) -> list[Case]:
     cases.append(Case('thesis', 'thesis preset, slope_down_up 10 deg', 'thesis', 30.0,
                       'slope_down_up', 10.0, 1.0))
     cases.append(Case('thesis', 'thesis, eq. 5.2 literal (v driven by u), level', 'thesis', 30.0,
-                      cpg_overrides=(('adaptation_source', 'membrane'),)))
-    return cases + robot_cases(preset, level_s)
+                      overrides=((CPG, 'adaptation_source', 'membrane'),)))
+    return cases + robot_cases(preset, level_s) + ([] if quick else ablation_cases(preset))
+
+
+SLOPE_TERMS = {
+    'uphill flexion': ('uphill_hip_flexion_gain', 'uphill_knee_flexion_gain'),
+    'heading hold': ('heading_gain',),
+    'ground pitch adaptation': ('ground_pitch_adaptation',),
+    'slope lean': ('slope_lean_gain',),
+}
+"""The posture controller's terms beyond the thesis that act on a slope (0 in the thesis)."""
+HIP_FEEDBACK_GAINS = (1.0, 1.5, 2.0, 4.0)
+"""K_hp (eq. 5.8) values tried on the V besides the preset's own."""
+
+
+def ablation_cases(preset: str, duration_s: float = 60.0) -> list[Case]:
+    """The 10 deg V (1 m down, then up) with each slope term of SLOPE_TERMS off in turn, all
+    of them off, and other hip position feedback gains: what the slope result owes to what."""
+    def v_case(label, overrides):
+        return Case('ablation', label, preset, duration_s, 'slope_down_up', 10.0, 1.0,
+                    overrides=tuple(overrides))
+    cases = [v_case('the preset as it is', ())]
+    for term, names in SLOPE_TERMS.items():
+        cases.append(v_case(f'without {term}', ((CONTROLLER, n, 0.0) for n in names)))
+    cases.append(v_case('without all four', ((CONTROLLER, n, 0.0)
+                                             for names in SLOPE_TERMS.values() for n in names)))
+    for gain in HIP_FEEDBACK_GAINS:
+        cases.append(v_case(f'hip position feedback K_hp {gain:g}',
+                            ((CPG, 'feedback_hip_position_gain', gain),)))
+    return cases
 
 
 def run_case(case: Case) -> dict:
     """One run: the gait_eval summary plus the case."""
     warnings.simplefilter('ignore', OscillationConditionWarning)
     preset = load_preset(case.preset)
-    preset['cpg_node'].update(dict(case.cpg_overrides))
+    for node, name, value in case.overrides:
+        preset[node][name] = value
     loop = ClosedLoop(preset, case.terrain(), case.timing(), case.model())
     push = None if case.push is None else Push(*case.push)
     result = loop.run(case.duration_s, push=push)
@@ -191,6 +227,19 @@ def _row(r: dict) -> str:
     return (f"| {r['case']['label']} | {fell} | {r['distance_m']:+.2f} | "
             f"{r['mean_speed_mps']:+.3f} | {_f(r['stride_cv'])} | "
             f"{_f(r['cpg_frequency_hz'], 2)} | {_f(r['step_frequency_hz'], 2)} |")
+
+
+def _v_line(r: dict) -> str:
+    """A slope_down_up run's rhythm and speed on each slope (thesis Fig. 5.17/5.18)."""
+    segments = {s['name']: s for s in r['segments'] or []}
+    down, up = segments.get('down', {}), segments.get('up', {})
+    f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
+    lower = f_down is not None and f_up is not None and 0 < f_up < f_down
+    fell = f"fell at {r['fall_time_s']:.1f} s" if r['fell'] else 'no fall'
+    return (f"{fell}; down CPG {_f(f_down, 2)} Hz at {_f(down.get('mean_speed_mps'))} m/s "
+            f"({_f(down.get('duration_s'), 1)} s), up CPG {_f(f_up, 2)} Hz at "
+            f"{_f(up.get('mean_speed_mps'))} m/s ({_f(up.get('duration_s'), 1)} s); upslope "
+            f"CPG slower: {'yes' if lower else 'no'}")
 
 
 HEADER = ('| run | result | distance [m] | speed [m/s] | stride_cv | CPG [Hz] | steps [Hz] |\n'
@@ -216,16 +265,13 @@ def report(results: list[dict]) -> str:
         out += ['## slope_down_up (10 deg down, then 10 deg up)', HEADER]
         out += [_row(r) for r in sdu]
         out.append('')
-        for r in sdu:
-            segments = {s['name']: s for s in r['segments'] or []}
-            down, up = segments.get('down', {}), segments.get('up', {})
-            f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
-            lower = (f_down is not None and f_up is not None and f_up > 0 and f_up < f_down)
-            out.append(f"- {r['case']['label']}: down CPG {_f(f_down, 3)} Hz at "
-                       f"{_f(down.get('mean_speed_mps'))} m/s ({_f(down.get('duration_s'), 1)} s)"
-                       f", up CPG {_f(f_up, 3)} Hz at {_f(up.get('mean_speed_mps'))} m/s "
-                       f"({_f(up.get('duration_s'), 1)} s); upslope frequency lower: "
-                       f"{'yes' if lower else 'no'}; fell: {'yes' if r['fell'] else 'no'}")
+        out += [f"- {r['case']['label']}: {_v_line(r)}" for r in sdu]
+        out.append('')
+    ablation = by_group.get('ablation', [])
+    if ablation:
+        out += [f"## What the V owes to the terms beyond the thesis (10 deg, 1 m down, "
+                f"{ablation[0]['case']['duration_s']:g} s)", '']
+        out += [f"- {r['case']['label']}: {_v_line(r)}" for r in ablation]
         out.append('')
     for group, title in (('robot', "A real robot's loop and model error, level ground"),
                          ('slope', 'Plain slopes'), ('uneven', 'Uneven ground'),
@@ -261,7 +307,7 @@ def report(results: list[dict]) -> str:
 def _case_of(result: dict) -> Case:
     values = dict(result['case'])
     values['push'] = tuple(values['push']) if values['push'] else None
-    values['cpg_overrides'] = tuple(tuple(item) for item in values['cpg_overrides'])
+    values['overrides'] = tuple(tuple(item) for item in values['overrides'])
     return Case(**values)
 
 
@@ -274,14 +320,20 @@ def main(argv=None) -> int:
     parser.add_argument('--quick', action='store_true', help='a smaller, shorter set')
     parser.add_argument('--robot-only', action='store_true',
                         help="only the real robot's timing and model error cases")
+    parser.add_argument('--ablation-only', action='store_true',
+                        help='only the V with the slope terms off in turn (ablation_cases)')
     parser.add_argument('--latency-ms', type=float, default=0.0,
                         help='every case with this command latency (and 1 ms of jitter)')
     parser.add_argument('--json', default=None, help='also write every result here')
     args = parser.parse_args(argv)
     preset = args.params or args.preset
     load_preset(preset)  # fail early on a bad name
-    cases = (robot_cases(preset, 20.0 if args.quick else 60.0) if args.robot_only
-             else build_cases(preset, args.quick))
+    if args.robot_only:
+        cases = robot_cases(preset, 20.0 if args.quick else 60.0)
+    elif args.ablation_only:
+        cases = ablation_cases(preset)
+    else:
+        cases = build_cases(preset, args.quick)
     if args.latency_ms:
         cases = [dataclasses.replace(c, latency_ms=c.latency_ms + args.latency_ms,
                                      jitter_ms=c.jitter_ms + 1.0)
