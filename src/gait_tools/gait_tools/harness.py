@@ -47,8 +47,11 @@ from posture_controller import (PostureController, PostureControllerParams,
 from gait_tools import metrics
 from gait_tools.robot_timing import LoopTiming, ModelError
 
-# Node parameters that configure the node, not the core (the harness has no topics).
-CPG_NODE_ONLY = ('mode', 'joint_names', 'stance_force_threshold', 'use_sim_time')
+# Node parameters that configure the node, not the core (the harness has no topics): the names
+# of each node's NODE_SPECS and use_sim_time (test/test_cpg_node.py and
+# test/test_posture_controller_node.py check them against the nodes).
+CPG_NODE_ONLY = ('mode', 'joint_names', 'stance_force_threshold', 'ready_when_matched',
+                 'use_sim_time')
 CONTROLLER_NODE_ONLY = ('mode', 'joints', 'input_timeout', 'sync_wait_timeout', 'use_sim_time')
 SIM_KEYS = ('control_period', 'physics_timestep', 'torque_limits', 'initial_pose',
             'fall_height', 'fall_tilt_deg')
