@@ -35,6 +35,7 @@ from cpg_generator.params import load_params_file
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
 from node_support.cli import ArgumentParser, integer, number
 
+from gait_tools import metrics
 from gait_tools.harness import (MAX_DURATION_S, MAX_PUSH_IMPULSE_NS, PUSH_DIRECTIONS, ClosedLoop,
                                 Preset, Push, load_preset)
 from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
@@ -179,24 +180,9 @@ def main(argv=None) -> int:
 
 
 def format_summary(r: dict) -> str:
-    """A readable multi-line summary of a gait_eval result."""
-    def fmt(value, unit='', digits=3):
-        return 'n/a' if value is None else f'{value:.{digits}f}{unit}'
-    lines = [
-        f"fell:              {'yes, at ' + fmt(r['fall_time_s'], ' s') if r['fell'] else 'no'}",
-        f"sim time:          {fmt(r['sim_time_s'], ' s', 2)}",
-        f"distance:          {fmt(r['distance_m'], ' m')}",
-        f"mean speed:        {fmt(r['mean_speed_mps'], ' m/s')}",
-        f"steps:             {r['steps']} ({fmt(r['step_frequency_hz'], ' Hz', 2)})",
-        f"CPG frequency:     {fmt(r['cpg_frequency_hz'], ' Hz', 2)}",
-        f"stride CV:         {fmt(r['stride_cv'])}",
-    ]
-    for seg in r['segments'] or []:
-        lines.append(f"  {seg['name']:<5} CPG {fmt(seg['cpg_frequency_hz'], ' Hz', 2)}, "
-                     f"speed {fmt(seg['mean_speed_mps'], ' m/s')}")
-    lines.append(f"wall time:         {fmt(r['wall_time_s'], ' s', 2)} "
-                 f"(real-time factor {fmt(r['real_time_factor'], '', 1)})")
-    return '\n'.join(lines)
+    """A readable multi-line summary of a gait_eval result (metrics.summary_rows)."""
+    return '\n'.join(f'{label + ":":<18} {value}' if not label.startswith(' ')
+                     else f'{label:<7} {value}' for label, value in metrics.summary_rows(r))
 
 
 if __name__ == '__main__':

@@ -289,8 +289,8 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     fig_frequency(a, out / 'cpg_frequency.png')
     fig_sticks(a, terrain, out / 'stick_diagram.png')
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
-    rows = ''.join(f'<tr><th>{html.escape(k)}</th><td>{html.escape(json.dumps(v))}</td></tr>'
-                   for k, v in summary.items())
+    rows = ''.join(f'<tr><th>{html.escape(label)}</th><td>{html.escape(value)}</td></tr>'
+                   for label, value in metrics.summary_rows(summary))
     figures = ''.join(f'<h2>{html.escape(title)}</h2><img src="{name}" alt="{title}">'
                       for name, title in FIGURES)
     verdict = (f"fell at {summary['fall_time_s']:.2f} s" if summary['fell']

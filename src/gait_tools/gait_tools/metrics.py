@@ -10,7 +10,7 @@ memory and on a recorded bag:
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -136,3 +136,26 @@ def summary(*, fell: bool, fall_time_s: float | None, sim_time_s: float, distanc
         'wall_time_s': wall_time_s,
         'real_time_factor': (sim_time_s / wall_time_s) if wall_time_s else None,
     }
+
+
+def summary_rows(r: Mapping) -> list[tuple[str, str]]:
+    """A summary (see `summary`) as (label, value with its unit) rows, each number rounded to
+    what it means: the one readable form that gait_eval prints and gait_report tabulates."""
+    def fmt(value, unit='', digits=3):
+        return 'n/a' if value is None else f'{value:.{digits}f}{unit}'
+    rows = [
+        ('fell', f"yes, at {fmt(r['fall_time_s'], ' s', 2)}" if r['fell'] else 'no'),
+        ('sim time', fmt(r['sim_time_s'], ' s', 2)),
+        ('distance', fmt(r['distance_m'], ' m')),
+        ('mean speed', fmt(r['mean_speed_mps'], ' m/s')),
+        ('steps', f"{r['steps']} ({fmt(r['step_frequency_hz'], ' Hz', 2)})"),
+        ('CPG frequency', fmt(r['cpg_frequency_hz'], ' Hz', 2)),
+        ('stride CV', fmt(r['stride_cv'])),
+    ]
+    for seg in r['segments'] or []:
+        rows.append((f"  {seg['name']}", f"CPG {fmt(seg['cpg_frequency_hz'], ' Hz', 2)}, "
+                                         f"speed {fmt(seg['mean_speed_mps'], ' m/s')}"))
+    if r['wall_time_s'] is not None:
+        rows.append(('wall time', f"{fmt(r['wall_time_s'], ' s', 2)} (real-time factor "
+                                  f"{fmt(r['real_time_factor'], '', 1)})"))
+    return rows

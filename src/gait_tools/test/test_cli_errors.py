@@ -364,7 +364,10 @@ def test_the_report_of_a_short_run_is_written_whole(tmp_path, ticks, frames):
     summary = write_series_report(series, Path('bag'), tmp_path, TerrainSpec(), 'default')
     assert summary['sim_time_s'] == pytest.approx((ticks - 1) * 0.001)
     assert json.loads((tmp_path / 'summary.json').read_text()) == summary
-    assert 'Gait report' in (tmp_path / 'index.html').read_text()
+    page = (tmp_path / 'index.html').read_text()
+    assert 'Gait report' in page
+    # the summary table reads as gait_eval prints it: rounded, with units
+    assert f"<th>mean speed</th><td>{summary['mean_speed_mps']:.3f} m/s</td>" in page
     for name, _ in FIGURES:
         assert (tmp_path / name).stat().st_size > 0, name
 

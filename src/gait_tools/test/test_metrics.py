@@ -176,3 +176,22 @@ def test_summary_speed_is_distance_over_sim_time():
     assert result['mean_speed_mps'] == pytest.approx(0.1)
     assert result['real_time_factor'] == pytest.approx(4.0)
     assert result['stride_cv'] is None and result['steps'] == 0
+
+
+def test_summary_rows_round_each_figure_to_what_it_means_with_its_unit():
+    summary = {'fell': False, 'fall_time_s': None, 'sim_time_s': 30.0,
+               'distance_m': 3.1492400859, 'mean_speed_mps': 0.10497466953017112, 'steps': 129,
+               'step_frequency_hz': 4.3081234, 'cpg_frequency_hz': 2.1540117,
+               'stride_cv': 0.0016122361142443462,
+               'segments': [{'name': 'down', 'cpg_frequency_hz': 1.9634, 'mean_speed_mps': 0.0454},
+                            {'name': 'up', 'cpg_frequency_hz': None, 'mean_speed_mps': None}],
+               'wall_time_s': None, 'real_time_factor': None}
+    rows = dict(metrics.summary_rows(summary))
+    assert rows['mean speed'] == '0.105 m/s' and rows['stride CV'] == '0.002'
+    assert rows['distance'] == '3.149 m' and rows['steps'] == '129 (4.31 Hz)'
+    assert rows['CPG frequency'] == '2.15 Hz' and rows['fell'] == 'no'
+    assert rows['  down'] == 'CPG 1.96 Hz, speed 0.045 m/s'
+    assert rows['  up'] == 'CPG n/a, speed n/a'
+    assert 'wall time' not in rows      # a bag's summary has none
+    fallen = dict(metrics.summary_rows({**summary, 'fell': True, 'fall_time_s': 12.3456}))
+    assert fallen['fell'] == 'yes, at 12.35 s'
