@@ -86,6 +86,18 @@ class TerrainSpec:
         if not 0 <= self.seed <= MAX_SEED:
             raise ValueError(f'seed={self.seed} is outside [0, {MAX_SEED}]')
 
+    def describe(self) -> str:
+        """The terrain in words, with the fields its kind reads (e.g. '10 deg down for 1 m,
+        then 10 deg up')."""
+        if self.kind == 'slope':
+            return f'a slope of {self.slope_deg:+g} deg (positive uphill)'
+        if self.kind == 'slope_down_up':
+            return (f'{abs(self.slope_deg):g} deg down for {self.transition_m:g} m, then '
+                    f'{abs(self.slope_deg):g} deg up')
+        if self.kind == 'uneven':
+            return f'uneven ground of {self.roughness_m * 1000:g} mm roughness, seed {self.seed}'
+        return 'level ground'
+
 
 def _check_range(name, value, low, high):
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):

@@ -134,3 +134,12 @@ def test_zero_roughness_uneven_is_flat_and_compiles():
     terrain, model, data = compiled(TerrainSpec('uneven', roughness_m=0.0))
     assert terrain.height(3.0, 0.2) == pytest.approx(0.0, abs=1e-9)
     assert model.nhfield == 1
+
+
+def test_a_terrain_describes_itself_with_the_fields_its_kind_reads():
+    assert TerrainSpec().describe() == 'level ground'
+    assert TerrainSpec('slope', slope_deg=-5.0).describe() == 'a slope of -5 deg (positive uphill)'
+    assert (TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=1.5).describe()
+            == '10 deg down for 1.5 m, then 10 deg up')
+    assert (TerrainSpec('uneven', roughness_m=0.003, seed=4).describe()
+            == 'uneven ground of 3 mm roughness, seed 4')

@@ -303,7 +303,7 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
 img{{max-width:100%}}th{{text-align:left;padding-right:1em}}</style></head>
 <body><h1>Gait report</h1>
 <p>Bag <code>{html.escape(str(bag))}</code>; preset {html.escape(preset or 'unknown')};
-terrain {html.escape(str(terrain))}. The robot {verdict}.</p>{salvaged}
+{html.escape(terrain.describe())}. The robot {verdict}.</p>{salvaged}
 <table>{rows}</table>{figures}</body></html>
 """)
     return summary
