@@ -70,7 +70,7 @@ gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD se
 natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11: steadiness
 weighs as much as speed, and moving without counted steps is no walk (rollout_score). v12: on
 the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
-faster one or one that never reaches the upslope loses as much (slope_rhythm_term)."""
+faster one or one that never reaches the upslope does not (slope_rhythm_term)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -608,9 +608,10 @@ def slope_rhythm_term(result: Mapping[str, Any]) -> float:
     """Thesis Fig. 5.18 as a score: on a slope_down_up terrain (a result with segments) the
     CPG slows on the upslope. SLOPE_RHYTHM_WEIGHT (1 + clip((f_down - f_up) / (s f_down), -1,
     1)) / 2, s = SLOPE_RHYTHM_SHIFT: a 5 % slowdown earns the whole weight, a 5 % speed-up
-    nothing, the same rhythm on both slopes half the weight. A run that measures no upslope rhythm (it stops
-    short of the upslope or stands on it) earns nothing: stopping before the V must not pay.
-    0 on terrains without segments. Never negative, so a walk still scores above any fall.
+    nothing, the same rhythm on both slopes half the weight. A run that measures no upslope
+    rhythm (it stops short of the upslope or stands on it) earns nothing: stopping before the
+    V must not pay. 0 on terrains without segments. Never negative, so a walk still scores
+    above any fall.
     """
     if not result.get('segments'):
         return 0.0

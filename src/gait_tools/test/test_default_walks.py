@@ -2,16 +2,18 @@
 
 The README ("Does it walk?") documents, for 60 s of level ground: no fall, 0.149 m/s, stride
 CV 0.004, CPG 2.06 Hz, touchdowns 4.11 Hz (locked 2:1). A 10 s run from standstill gives
-0.142 m/s, stride CV 0.008, CPG 2.08 Hz. The bands below are what "walks" means, not those digits: a changed but
-walking gait passes, a robot that falls, stands, steps in place, shuffles or limps does not.
+0.142 m/s, stride CV 0.008, CPG 2.08 Hz. The bands below are what "walks" means, not those
+digits: a changed but walking gait passes, a robot that falls, stands, steps in place, shuffles
+or limps does not.
 
 Checked against broken presets when this test was written (the default of then, now the preset
-lockstep, with one value changed, 10 s each): ankle_trunk_kp 0 falls at 1.7 s; tonic_input 0.5 shuffles regularly at 0.043 m/s,
-CV 0.006, CPG 2.26 Hz (only the speed checks catch it); output_gain_knee 0.2 limps at 0.086 m/s,
-CV 0.25, 4.69 touchdowns/s at 2.53 Hz, one foot stepping twice in a row (the stride CV, the 2:1
-lock and the alternation catch it, the speed check alone would not); hip_kp 300 stands, 0
-steps, 0 Hz; tonic_input 0.2 stands with the CPG free-running at 3.77 Hz. The last test keeps
-such controls in the suite, with presets that do not depend on the default's tuning.
+lockstep, with one value changed, 10 s each): ankle_trunk_kp 0 falls at 1.7 s; tonic_input 0.5
+shuffles regularly at 0.043 m/s, CV 0.006, CPG 2.26 Hz (only the speed checks catch it);
+output_gain_knee 0.2 limps at 0.086 m/s, CV 0.25, 4.69 touchdowns/s at 2.53 Hz, one foot
+stepping twice in a row (the stride CV, the 2:1 lock and the alternation catch it, the speed
+check alone would not); hip_kp 300 stands, 0 steps, 0 Hz; tonic_input 0.2 stands with the CPG
+free-running at 3.77 Hz. The last test keeps such controls in the suite, with presets that do
+not depend on the default's tuning.
 """
 import warnings
 
