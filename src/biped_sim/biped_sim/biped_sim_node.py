@@ -73,7 +73,7 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
-from node_support.qos import input_qos, publisher_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.readiness import (PublisherHandshake, parse_topic_counts,
                                     writers_matched)
@@ -203,14 +203,13 @@ class BipedSimNode(Node):
 
         # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
         qos = input_qos(self.mode)
-        pub_qos = publisher_qos()
-        self.pub_joints = self.create_publisher(JointState, '/joint_states', pub_qos)
-        self.pub_imu = self.create_publisher(Imu, '/imu', pub_qos)
-        self.pub_left = self.create_publisher(WrenchStamped, '/left_foot/wrench', pub_qos)
-        self.pub_right = self.create_publisher(WrenchStamped, '/right_foot/wrench', pub_qos)
-        self.pub_odom = self.create_publisher(Odometry, '/ground_truth/odom', pub_qos)
-        self.pub_status = self.create_publisher(GaitStatus, '/gait/status', pub_qos)
-        self.pub_clock = self.create_publisher(Clock, '/clock', pub_qos)
+        self.pub_joints = create_publisher(self, JointState, '/joint_states')
+        self.pub_imu = create_publisher(self, Imu, '/imu')
+        self.pub_left = create_publisher(self, WrenchStamped, '/left_foot/wrench')
+        self.pub_right = create_publisher(self, WrenchStamped, '/right_foot/wrench')
+        self.pub_odom = create_publisher(self, Odometry, '/ground_truth/odom')
+        self.pub_status = create_publisher(self, GaitStatus, '/gait/status')
+        self.pub_clock = create_publisher(self, Clock, '/clock')
         self.sub_commands = self.create_subscription(
             Float64MultiArray, '/effort_controller/commands', self._on_command, qos)
         self.create_subscription(Wrench, '~/push', self._on_push, qos)

@@ -47,7 +47,7 @@ from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOL
 from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
-from node_support.qos import input_qos, publisher_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.readiness import announce_ready, parse_topic_counts, writers_matched
 from node_support.sync import StampPairing, stamp_ns
@@ -125,9 +125,8 @@ class CpgNode(Node):
 
         # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
         qos = input_qos(self.mode)
-        pub_qos = publisher_qos()
-        self.pub_targets = self.create_publisher(JointState, '/cpg/joint_targets', pub_qos)
-        self.pub_state = self.create_publisher(CpgState, '/cpg/state', pub_qos)
+        self.pub_targets = create_publisher(self, JointState, '/cpg/joint_targets')
+        self.pub_state = create_publisher(self, CpgState, '/cpg/state')
         self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),
                                  qos)
         self.create_subscription(WrenchStamped, '/left_foot/wrench',

@@ -5,7 +5,8 @@ take the serialized bytes (`raw=True`), so each message is written as it was pub
 without a deserialize/serialize round trip. The bag is finalised (metadata.yaml written)
 at shutdown, on Ctrl-C (SIGINT) and on SIGTERM, after the messages already queued in the
 subscriptions have been written (a recorder that has fallen behind loses nothing that reached
-it; it stops taking once nothing new has come for 0.5 s, at most 20 s after the signal).
+it; it stops taking once nothing new has come for 0.5 s, at most 20 s after the signal). It spins
+on rclpy's EventsExecutor whatever NODE_SUPPORT_EXECUTOR says (see `main`).
 
 Parameters:
   output (string, required): the bag folder to create; it must not exist.
@@ -128,7 +129,12 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    return run_node(RecorderNode, 'recorder_node', args)
+    # Always the EventsExecutor, whatever NODE_SUPPORT_EXECUTOR says: the recorder stands in
+    # for `ros2 bag record` (C++) and is not part of the loop, and it takes every message of
+    # the graph; under the SingleThreadedExecutor its CPU (the wait set of 10 subscriptions
+    # and their event handlers rebuilt in Python per message) starves the loop's nodes on a
+    # 2-core machine (docs/robot_timing.md).
+    return run_node(RecorderNode, 'recorder_node', args, executor_kind='events')
 
 
 if __name__ == '__main__':

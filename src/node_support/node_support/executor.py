@@ -107,15 +107,17 @@ DRAIN_LIMIT_S = 20.0
 
 
 def spin(nodes: Sequence, until: Callable[[], bool] | None = None,
-         stop: StopRequest | None = None, drain: Callable[[], int] | None = None) -> None:
+         stop: StopRequest | None = None, drain: Callable[[], int] | None = None,
+         executor_kind: str | None = None) -> None:
     """Process the callbacks of `nodes` (one executor for all) until rclpy shuts down, `stop`
     is set or `until()` is true.
 
     With `drain` (a count of work done, e.g. messages written), callbacks go on being processed
     after that until the count has stood still for DRAIN_QUIET_S (at most DRAIN_LIMIT_S): what
-    was already queued for the node when it was told to stop is not lost."""
+    was already queued for the node when it was told to stop is not lost. `executor_kind`:
+    see :func:`make_executor`."""
     context = nodes[0].context
-    executor = make_executor(context)
+    executor = make_executor(context, executor_kind)
     for node in nodes:
         executor.add_node(node)
     try:
@@ -201,7 +203,8 @@ def _exit(status: int) -> NoReturn:
 
 
 def run_node(make_node: Callable[[], object], name: str, args=None,
-             done: Callable[[object], bool] | None = None) -> NoReturn:
+             done: Callable[[object], bool] | None = None,
+             executor_kind: str | None = None) -> NoReturn:
     """The `main()` of a node: init, build, spin, teardown; ends the process with its status.
 
     EXIT_OK after SIGINT, SIGTERM or `done(node)`; EXIT_BAD_PARAMETER (after printing the
@@ -210,13 +213,16 @@ def run_node(make_node: Callable[[], object], name: str, args=None,
     recorder: messages written) is drained before it is destroyed (see :func:`spin`); one with
     a `close()` method (the recorder: finalise the bag) has it called before the teardown's
     deadline starts. The rest of the teardown is bounded (see :class:`Teardown`).
+    `executor_kind` fixes the executor (default: $NODE_SUPPORT_EXECUTOR, see
+    :func:`make_executor`).
     """
     run_nodes([make_node], name, args, done=None if done is None else
-              (lambda nodes: done(nodes[0])))
+              (lambda nodes: done(nodes[0])), executor_kind=executor_kind)
 
 
 def run_nodes(makers: Sequence[Callable[[], object]], name: str, args=None,
-              done: Callable[[list], bool] | None = None) -> NoReturn:
+              done: Callable[[list], bool] | None = None,
+              executor_kind: str | None = None) -> NoReturn:
     """:func:`run_node` for several nodes in one process on one executor (rclpy's way to
     compose Python nodes): built in the order of `makers`, spun together until a signal or
     `done(nodes)`, each drained, closed and destroyed. A start-up parameter rejected by any of
@@ -230,7 +236,8 @@ def run_nodes(makers: Sequence[Callable[[], object]], name: str, args=None,
             nodes.append(make_node())
         drains = [node.drain_progress for node in nodes if hasattr(node, 'drain_progress')]
         spin(nodes, until=None if done is None else (lambda: done(nodes)), stop=stop,
-             drain=(lambda: sum(d() for d in drains)) if drains else None)
+             drain=(lambda: sum(d() for d in drains)) if drains else None,
+             executor_kind=executor_kind)
         if stop:
             nodes[0].get_logger().info(
                 f'{signal.Signals(stop.signal).name} received: shutting down')

@@ -7,9 +7,17 @@
 - Loop inputs in realtime mode keep the newest one only: a node slower than the period
   answers the newest state instead of working through a backlog, as a robot's controller must.
 All reliable.
+
+Publishers (`create_publisher`) have none of rclpy's default QoS event handlers: a mismatch
+between a publisher and a subscription (a reader asking for transient-local data, another
+message type) is reported on the subscription's side, which keeps its default handlers, in
+the node that is missing the data. With rclpy's SingleThreadedExecutor every handler is one
+more entity in the wait set it rebuilds in Python for each callback: two per publisher, 14 of
+the simulator's 20.
 """
 from __future__ import annotations
 
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 PUBLISHER_DEPTH = 10000
@@ -17,9 +25,12 @@ SYNC_INPUT_DEPTH = 100
 REALTIME_INPUT_DEPTH = 1
 
 
-def publisher_qos() -> QoSProfile:
-    """Every topic the loop's nodes publish."""
-    return QoSProfile(depth=PUBLISHER_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+def create_publisher(node, msg_type, topic: str):
+    """A publisher of one of the loop's topics on `node`: reliable, PUBLISHER_DEPTH deep, no
+    QoS event handlers (see above)."""
+    return node.create_publisher(
+        msg_type, topic, QoSProfile(depth=PUBLISHER_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+        event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
 
 
 def input_qos(mode: str) -> QoSProfile:
@@ -28,3 +39,4 @@ def input_qos(mode: str) -> QoSProfile:
         raise ValueError(f"mode={mode!r} must be 'sync' or 'realtime'")
     depth = REALTIME_INPUT_DEPTH if mode == 'realtime' else SYNC_INPUT_DEPTH
     return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+

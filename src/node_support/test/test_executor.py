@@ -51,3 +51,27 @@ def test_timer_and_subscription_run_with_either_executor(context, monkeypatch, k
     spin([node], until=lambda: len(received) >= 3 or time.monotonic() > deadline)
     node.destroy_node()
     assert len(received) >= 3, (kind, len(ticks), received)
+
+
+def test_a_given_executor_kind_overrides_the_environment(context, monkeypatch):
+    """The recorder's way (executor_kind='events'): NODE_SUPPORT_EXECUTOR does not apply."""
+    monkeypatch.setenv(EXECUTOR_ENV, 'single')
+    executor = make_executor(context, 'events')
+    assert type(executor).__name__ == 'EventsExecutor'
+    executor.shutdown()
+
+
+def test_the_loop_publishers_have_no_qos_event_handlers(context):
+    """node_support.qos.create_publisher: reliable, PUBLISHER_DEPTH deep, no event handlers
+    (each would be one more entity in the SingleThreadedExecutor's wait set)."""
+    from rclpy.qos import ReliabilityPolicy
+
+    from node_support.qos import PUBLISHER_DEPTH, create_publisher
+    node = rclpy.create_node('publisher_events_test', context=context)
+    plain = node.create_publisher(String, 'with_handlers', 10)
+    pub = create_publisher(node, String, 'without_handlers')
+    assert plain.event_handlers, 'rclpy default: handlers (the comparison is meaningful)'
+    assert pub.event_handlers == []
+    assert pub.qos_profile.depth == PUBLISHER_DEPTH
+    assert pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    node.destroy_node()

@@ -35,7 +35,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
-from node_support.qos import input_qos, publisher_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
@@ -97,9 +97,7 @@ class PostureControllerNode(Node):
 
         # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
         qos = input_qos(self.mode)
-        pub_qos = publisher_qos()
-        self.publisher = self.create_publisher(Float64MultiArray,
-                                               '/effort_controller/commands', pub_qos)
+        self.publisher = create_publisher(self, Float64MultiArray, '/effort_controller/commands')
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
         self.create_subscription(JointState, '/cpg/joint_targets',
                                  self._on_input('targets'), qos)
