@@ -48,7 +48,8 @@ def assert_refused(result, *words):
     (['--frobnicate'], ['--frobnicate']),
     (['--control-period', '0.0007'], ['--control-period', 'multiple of the 0.0005 s']),
     (['--control-period', '0.5'], ['--control-period', '[0.0005, 0.01] s']),
-    (['--command-delay-periods', '-1'], ['--command-delay-periods', '-1 is out of range', '[0, 100]']),
+    (['--command-delay-periods', '-1'],
+     ['--command-delay-periods', '-1 is out of range', '[0, 100]']),
 ])
 def test_a_bad_option_is_refused_in_one_line_before_anything_starts(ros_env, tmp_path, args,
                                                                     words):
