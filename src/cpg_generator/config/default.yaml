@@ -15,7 +15,7 @@
 #     default.yaml) and gait_eval (--params default.yaml).
 # Base preset: thesis. Keys commented "searched", "derived" or "fixed" were set by the search, the
 #     others are the base's.
-# Objective: gait_tools.gait_search.trial_score (search space v11) of the rollout scores
+# Objective: gait_tools.gait_search.scoring.trial_score (search space v11) of the rollout scores
 #     (rollout_score) over level, slope_down_up, slope_up10, slope_down10, level_2ms_latency2,
 #     level_5ms_latency1, level_latency5_heavy_soft, level_2ms_light_stiff_slippery,
 #     level_latency1_grippy, slope_down_up_latency2, uneven_s1_latency1_noisy,

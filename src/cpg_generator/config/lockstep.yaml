@@ -16,7 +16,7 @@
 #     default.yaml) and gait_eval (--params default.yaml).
 # Base preset: thesis. Keys commented "searched", "derived" or "fixed" were set by the search, the
 #     others are the base's.
-# Objective: mean of the rollout scores (gait_tools.gait_search.rollout_score) over level,
+# Objective: mean of the rollout scores (gait_tools.gait_search.scoring.rollout_score) over level,
 #     slope_down10, slope_up10, slope_down_up, slope_down_up_long, uneven_s1, push_forward, 30 s
 #     each.
 # Trial 6 of study 'main8' (207 complete trials; the best scores +1.9704), score +1.9086; its

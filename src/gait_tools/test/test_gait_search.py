@@ -15,11 +15,15 @@ from cpg_generator.analysis import frequency_hz, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
 from gait_tools import gait_eval, gait_search
-from gait_tools.gait_search import (FALL_SCORE, SCENARIOS, SEARCH_SPACE, SLOPE_RHYTHM_WEIGHT,
-                                    NotOscillating, apply_overrides, cpg_from_search_point,
-                                    pd_gains, pd_inertias, pd_point, preset_overrides,
-                                    preset_text, random_world, rollout_score,
-                                    search_point_from_preset, slope_rhythm_term, trial_score)
+from gait_tools.gait_search.preset_file import preset_text
+from gait_tools.gait_search.scenarios import SCENARIOS, random_world
+from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rollout_score,
+                                            slope_rhythm_term, trial_score)
+from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, NotOscillating,
+                                          apply_overrides, cpg_from_search_point, pd_gains,
+                                          pd_inertias, pd_point, preset_overrides,
+                                          search_point_from_preset)
+from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -349,15 +353,15 @@ def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
     assert len(trials) == 3
     for trial in trials[1:]:            # the first is the warm-start point itself
         for name, where in searched.items():
-            p = gait_search.SEARCH_SPACE_BY_NAME[name]
+            p = SEARCH_SPACE_BY_NAME[name]
             value = trial.params[name]
             at = (math.log(value / p.low) / math.log(p.high / p.low) if p.log
                   else (value - p.low) / (p.high - p.low))
-            assert abs(at - where) < 4 * gait_search.CMAES_SIGMA0, (name, value)
+            assert abs(at - where) < 4 * CMAES_SIGMA0, (name, value)
 
 
 def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():
-    start = gait_search.cmaes_start({'hip_bandwidth': 20.0}, {'knee_bandwidth': 30.0})
+    start = cmaes_start({'hip_bandwidth': 20.0}, {'knee_bandwidth': 30.0})
     assert start['hip_bandwidth'] == 20.0 and 'knee_bandwidth' not in start
     assert start['cpg_frequency_hz'] == pytest.approx(MIDDLE['cpg_frequency_hz'])
     assert set(start) == {p.name for p in SEARCH_SPACE} - {'knee_bandwidth'}

@@ -1,0 +1,110 @@
+"""gait_search's preset files: a ROS 2 params file of a search point, each value commented
+with where it comes from, that reads back as written."""
+from __future__ import annotations
+
+import math
+import textwrap
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from gait_tools.gait_search.space import (CPG, FIXED_CPG, PD_JOINTS, SEARCH_SPACE_BY_NAME,
+                                          apply_overrides, preset_overrides)
+
+
+def _yaml_scalar(value: Any) -> str:
+    """A YAML scalar that PyYAML and the ROS params parser read back as the same value."""
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f'cannot write non-finite value {value}')
+        text = repr(value)
+        if 'e' in text and '.' not in text.split('e')[0]:
+            mantissa, exponent = text.split('e')
+            text = f'{mantissa}.0e{exponent}'  # YAML 1.1 floats need a dot
+        return text
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return yaml.safe_dump(value, default_style=None).strip().removesuffix('...').strip()
+    if isinstance(value, (list, tuple)):
+        return '[' + ', '.join(_yaml_scalar(v) for v in value) + ']'
+    raise ValueError(f'cannot write {value!r} ({type(value).__name__}) to a preset')
+
+
+def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
+                    overrides: Mapping[str, Mapping[str, Any]]) -> str:
+    searched = name in overrides.get(node, {})
+    base_text = f"base {_yaml_scalar(base_values[name])}" if name in base_values else 'not in base'
+    if not searched:
+        return f'# {base_text}'
+    if name in SEARCH_SPACE_BY_NAME:
+        spec = SEARCH_SPACE_BY_NAME[name]
+        return f'# searched [{spec.low:g}, {spec.high:g}]; {base_text}'
+    if name in FIXED_CPG and node == CPG:
+        return f'# fixed by gait_search; {base_text}'
+    derived = {'tau_membrane': 'from cpg_frequency_hz (probe)',
+               'tau_adaptation': 'adaptation_time_ratio * tau_membrane',
+               'output_gain_hip': 'from hip_amplitude_rad (probe)',
+               'output_gain_knee': 'from knee_amplitude_rad (probe)',
+               'w_extensor_flexor': "w_extensor_flexor_fraction between 1 + tau/tau' and "
+                                    '1 + beta',
+               'standing_hip_angle': '= output_offset_hip',
+               'standing_knee_angle': '= output_offset_knee',
+               **{f'{prefix}_kp': f'I w^2, w = {prefix}_bandwidth (pd_gains)'
+                  for prefix in PD_JOINTS},
+               **{f'{prefix}_kd': f'2 zeta I w, zeta = {prefix}_damping_ratio'
+                  for prefix in PD_JOINTS}}
+    return f'# derived: {derived.get(name, "searched")}; {base_text}'
+
+
+def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, float],
+                header: Sequence[str]) -> str:
+    """The preset file: `base` with the overrides of `values`, commented, as YAML text."""
+    overrides = preset_overrides(values)
+    preset = apply_overrides(base, overrides)
+    lines = []
+    for line in header:
+        indent = ' ' * (len(line) - len(line.lstrip(' ')))
+        wrapped = textwrap.wrap(line, 96, subsequent_indent=indent + '    ',
+                                break_long_words=False, break_on_hyphens=False) or ['']
+        lines += [f'# {part}'.rstrip() for part in wrapped]
+    lines.append('')
+    for node, section in preset.items():
+        lines += [f'{node}:', '  ros__parameters:']
+        base_values = base.get(node, {})
+        for name, value in section.items():
+            entry = f'    {name}: {_yaml_scalar(value)}'
+            lines.append(f'{entry:<44} {_origin_comment(node, name, base_values, overrides)}')
+        lines.append('')
+    text = '\n'.join(lines)
+    reread = {node: section['ros__parameters'] for node, section in yaml.safe_load(text).items()}
+    if reread != preset:
+        raise AssertionError('preset YAML does not read back as written')  # a writer bug
+    return text
+
+
+def write_preset(path: str | Path, base: Mapping[str, Mapping[str, Any]],
+                 values: Mapping[str, float], header: Sequence[str]) -> Path:
+    """Write the preset file (see preset_text); creates the directory."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(preset_text(base, values, header), encoding='utf-8')
+    return path
+
+
+def describe_rollouts(rollouts: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    lines = []
+    for name, r in rollouts.items():
+        if r.get('skipped'):
+            lines.append(f'  {name:<14} not run (no walk on level ground): scored as a fall')
+            continue
+        cv = 'n/a' if r['stride_cv'] is None else f"{r['stride_cv']:.3f}"
+        fell = f"FELL at {r['fall_time_s']:.2f} s" if r['fell'] else 'no fall'
+        lines.append(f"  {name:<14} {fell:<15} {r['distance_m']:+.2f} m {r['mean_speed_mps']:+.3f}"
+                     f" m/s cv {cv:<5} CPG {r['cpg_frequency_hz']:.2f} Hz score "
+                     f"{r['score']:+.2f}")
+    return lines

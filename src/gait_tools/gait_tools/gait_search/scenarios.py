@@ -1,0 +1,138 @@
+"""The rollouts gait_search can score a point on (--scenarios): terrains, pushes, a robot's
+timing and model error, random worlds and the realtime graph's timing."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from biped_sim.terrain import TerrainSpec
+
+from gait_tools.harness import Push
+from gait_tools.robot_timing import LoopTiming, ModelError
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """One rollout of the objective: a terrain, optionally a push, a robot's timing and
+    model error, for `duration_s`."""
+
+    name: str
+    terrain: TerrainSpec
+    push: Push | None = None
+    duration_s: float | None = None  # None: the search's --duration
+    timing: LoopTiming = LoopTiming()
+    model: ModelError = ModelError()
+
+    def with_duration(self, duration_s: float) -> Scenario:
+        """This scenario with its duration fixed (explicit durations win)."""
+        return dataclasses.replace(self, duration_s=self.duration_s or duration_s)
+
+
+_THESIS_STIFFNESS = ModelError().ground_stiffness
+RANDOM_WORLDS = 6
+"""How many random_<k> scenarios exist (random_world)."""
+
+
+def random_world(k: int) -> Scenario:
+    """Level ground in world k, drawn from the ranges a gait must survive on a real robot:
+    control period 1-5 ms (0.5 ms steps), latency 0-6 ms with 0-1 ms jitter, mass x0.85-1.15,
+    ground stiffness x0.5-x8 of the thesis' (log-uniform; x8 is the reading in which 40000 N/m
+    acts at each sole corner), friction 0.5-1.0, IMU noise 0-0.01 rad. World k is the same in
+    every trial and study (seeded by k), so trials compare on the same worlds."""
+    rng = np.random.default_rng([20061, k])
+    period = 0.0005 * int(rng.integers(2, 11))
+    timing = LoopTiming(control_period_s=period, latency_s=float(rng.uniform(0.0, 0.006)),
+                        jitter_s=float(rng.uniform(0.0, 0.001)), seed=k)
+    model = ModelError(mass_scale=float(rng.uniform(0.85, 1.15)),
+                       ground_stiffness=_THESIS_STIFFNESS * float(np.exp(rng.uniform(
+                           np.log(0.5), np.log(8.0)))),
+                       friction=float(rng.uniform(0.5, 1.0)),
+                       imu_noise_rad=float(rng.uniform(0.0, 0.01)))
+    return Scenario(f'random_{k}', TerrainSpec(), timing=timing, model=model)
+
+
+def realtime_graph(name: str, period_s: float, latency_s: float, jitter_s: float) -> Scenario:
+    """Level ground for 40 s in the realtime graph's timing (docs/robot_timing.md): control
+    period `period_s`, command latency latency_s + U(0, jitter_s), and the controller answering
+    each state with the CPG targets of the previous one (in realtime mode it takes the newest
+    it has). The graph on 2 cores measures p50 about 1.2 ms, p99 2.6-3 ms with the
+    EventsExecutor, 2.4 / 4.4 ms with the SingleThreadedExecutor at 5 ms; it fell after
+    15-60 s, hence 40 s whatever the search's duration."""
+    return Scenario(name, TerrainSpec(), duration_s=40.0,
+                    timing=LoopTiming(control_period_s=period_s, latency_s=latency_s,
+                                      jitter_s=jitter_s, target_lag_periods=1))
+
+
+SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
+    Scenario('level', TerrainSpec()),
+    Scenario('slope_down_up', TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=0.6)),
+    Scenario('slope_down_up_long', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                                transition_m=1.5)),
+    Scenario('slope_down_up_40s', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                               transition_m=1.0), duration_s=40.0),
+    Scenario('slope_up5', TerrainSpec('slope', slope_deg=5.0)),
+    Scenario('slope_down5', TerrainSpec('slope', slope_deg=-5.0)),
+    Scenario('slope_up10', TerrainSpec('slope', slope_deg=10.0)),
+    Scenario('slope_down10', TerrainSpec('slope', slope_deg=-10.0)),
+    Scenario('uneven_s1', TerrainSpec('uneven', roughness_m=0.003, seed=1)),
+    Scenario('uneven_s2', TerrainSpec('uneven', roughness_m=0.003, seed=2)),
+    Scenario('uneven_s3', TerrainSpec('uneven', roughness_m=0.003, seed=3)),
+    Scenario('push_forward', TerrainSpec(), Push(5.0, 0.3, 'forward')),
+    Scenario('push_backward', TerrainSpec(), Push(6.3, 0.3, 'backward')),
+    Scenario('push_left', TerrainSpec(), Push(5.6, 0.3, 'left')),
+    # A real robot's loop (gait_tools.robot_timing): the corners of the ranges a gait must
+    # survive, one variation or a few at a time.
+    Scenario('level_2ms_latency2', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.002, latency_s=0.002, jitter_s=0.001)),
+    Scenario('level_5ms_latency5', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.005, jitter_s=0.001)),
+    Scenario('level_latency5_heavy_soft', TerrainSpec(),
+             timing=LoopTiming(latency_s=0.005, jitter_s=0.001),
+             model=ModelError(mass_scale=1.15, ground_stiffness=0.5 * _THESIS_STIFFNESS)),
+    Scenario('level_2ms_light_stiff_slippery', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.002),
+             model=ModelError(mass_scale=0.85, ground_stiffness=8 * _THESIS_STIFFNESS,
+                              friction=0.6)),
+    Scenario('slope_down_up_latency2', TerrainSpec('slope_down_up', slope_deg=10.0,
+                                                    transition_m=0.6),
+             timing=LoopTiming(latency_s=0.002, jitter_s=0.001)),
+    Scenario('uneven_s1_latency1_noisy', TerrainSpec('uneven', roughness_m=0.003, seed=1),
+             timing=LoopTiming(latency_s=0.001, jitter_s=0.001),
+             model=ModelError(imu_noise_rad=0.01)),
+    Scenario('push_forward_latency2', TerrainSpec(), Push(5.0, 0.3, 'forward'),
+             timing=LoopTiming(latency_s=0.002, jitter_s=0.001)),
+    Scenario('level_5ms_latency1', TerrainSpec(),
+             timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.001)),
+    Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
+             model=ModelError(friction=1.0)),
+    # The realtime graph (realtime_graph): EventsExecutor-like latency at 5, 3 and 2 ms, and
+    # SingleThreadedExecutor-like latency at 5 and 3 ms (_slow).
+    realtime_graph('level_realtime_5ms', 0.005, 0.001, 0.0025),
+    realtime_graph('level_realtime_5ms_slow', 0.005, 0.002, 0.0025),
+    realtime_graph('level_realtime_3ms', 0.003, 0.0012, 0.002),
+    realtime_graph('level_realtime_2ms', 0.002, 0.001, 0.002),
+    realtime_graph('level_realtime_3ms_slow', 0.003, 0.001, 0.0025),
+    # Two corners of the robot table (docs/robot_timing.md) taken alone.
+    Scenario('level_latency5', TerrainSpec(),
+             timing=LoopTiming(latency_s=0.005, jitter_s=0.001)),
+    Scenario('level_stiff8', TerrainSpec(),
+             model=ModelError(ground_stiffness=8 * _THESIS_STIFFNESS)),
+    *(random_world(k) for k in range(RANDOM_WORLDS)),
+)}
+"""Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
+short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V
+at another phase of the gait, with more speed), slope_down_up_40s 1 m for 40 s whatever the
+search's duration (a slow downhill walker reaches the V after 20-25 s);
+bench/walking_envelope.py checks 1 and 2 m.
+The pushes come at different times so no phase of the gait is singled out."""
+
+DEFAULT_SCENARIOS = ('level', 'slope_down10', 'slope_up10', 'slope_down_up',
+                     'level_2ms_latency2', 'level_5ms_latency5', 'level_latency5_heavy_soft',
+                     'level_2ms_light_stiff_slippery', 'slope_down_up_latency2',
+                     'uneven_s1_latency1_noisy', 'push_forward_latency2', 'random_0',
+                     'random_1', 'random_2', 'random_3')
+"""A new study's rollouts: the nominal loop on level ground and the thesis' 10 deg slopes,
+the corners of a real robot's timing and model error, and four worlds drawn from the whole
+range (random_world). The nominal slopes keep the thesis' envelope in the objective: without
+them the robust rollouts favour small, fast steps that fall on the V."""

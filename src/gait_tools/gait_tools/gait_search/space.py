@@ -1,0 +1,364 @@
+"""The search space of gait_search: the searched numbers, their ranges and why, and how a
+point of it becomes node parameters (the CPG through a probe of its rhythm, the controller's PD
+gains from natural frequencies and damping ratios) and back (a warm start from a preset)."""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import functools
+import math
+import warnings
+from collections.abc import Mapping
+from typing import Any
+
+from biped_sim.simulator import JOINT_NAMES, BipedSim
+from cpg_generator.conditions import OscillationConditionWarning
+
+
+SEARCH_SPACE_VERSION = 12
+"""Bumped when the searched numbers or the objective change (scores of two versions do not
+compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
+(trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
+gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD searched as the
+natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11: steadiness
+weighs as much as speed, and moving without counted steps is no walk (rollout_score). v12: on
+the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
+faster one or one that never reaches the upslope does not (slope_rhythm_term)."""
+
+CPG = 'cpg_node'
+CONTROLLER = 'posture_controller_node'
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchParameter:
+    """One searched number: optuna name, inclusive range, log scale, and why this range."""
+
+    name: str
+    low: float
+    high: float
+    log: bool
+    why: str
+
+
+def _pd_parameters(prefix: str, joint: str, thesis: str) -> tuple[SearchParameter, ...]:
+    """The two searched numbers of one joint PD: its natural frequency and damping ratio."""
+    return (SearchParameter(f'{prefix}_bandwidth', 10.0, 100.0, True,
+                            f'natural frequency w [rad/s] of the {joint}: kp = I w^2. 10 rad/s '
+                            "is a 1.6 Hz joint, about the gait's rhythm; 100 leaves no margin "
+                            f'for 5 ms of delay. Table 5.3: {thesis}.'),
+            SearchParameter(f'{prefix}_damping_ratio', 0.3, 2.0, True,
+                            f'damping ratio zeta of the {joint}: kd = 2 zeta I w.'))
+
+
+SEARCH_SPACE: tuple[SearchParameter, ...] = (
+    # --- rhythm: Matsuoka network (eq. 5.1-5.3). Its shape (four numbers below) is searched,
+    # its time scale and amplitude are set from a measured probe (see cpg_from_search_point):
+    # the isolated network's frequency is searched directly.
+    SearchParameter('cpg_frequency_hz', 0.8, 3.0, False,
+                    'frequency of the isolated CPG (no feedback): sets tau (eq. 5.1), because '
+                    'the network is time-scale invariant (tau, tau\' -> c tau, c tau\' divides '
+                    'the frequency by c). 0.8-3 Hz brackets the 0.16 m legs\' pendulum rhythm '
+                    '(~1.2 Hz) and the ~2 Hz of a sinusoidal pattern that walks this robot.'),
+    SearchParameter('adaptation_time_ratio', 1.0, 15.0, True,
+                    "tau'/tau (eq. 5.2). Taga-type walking CPGs use 2-12; the thesis has 0.67, "
+                    "which makes eq. 4.21 need w_ef >= 2.5 (it has 2)."),
+    SearchParameter('adaptation_gain', 1.5, 6.0, False,
+                    'beta (eq. 5.1): sets the upper bound 1 + beta of w_ef and the waveform. '
+                    'Below 1.5 the coupled network rarely oscillates (measured). Thesis 3.'),
+    SearchParameter('w_extensor_flexor_fraction', 0.02, 0.6, False,
+                    "w_ef placed between Matsuoka's (2011) bounds: w_ef = lo + f (hi - lo), "
+                    "lo = 1 + tau/tau' (eq. 4.21), hi = 1 + beta, so every sample's "
+                    'extensor/flexor pair can oscillate. Above 0.6 the extra inhibition of the '
+                    'hip/knee and left/right coupling makes the network settle (measured: 4 % '
+                    'oscillate in the top quarter of 0.05-0.95). Thesis w_ef = 2 (lo = 2.5).'),
+    SearchParameter('w_hip_knee', 0.0, 2.5, False,
+                    'w_hk = w_kh (eq. 5.1): hip-knee phase locking within a leg. Thesis 1.'),
+    SearchParameter('w_left_right', 0.25, 4.0, False,
+                    'w_rl = w_lr (eq. 5.1): left/right antiphase; > 0 needed to alternate. '
+                    'A first study (0.25-3) ran to its top. Thesis 2.'),
+    # --- pattern shape: output mapping (beyond the thesis, which reads y_e - y_f as rad).
+    SearchParameter('hip_amplitude_rad', 0.1, 0.5, False,
+                    'half-range of the isolated CPG\'s hip target: sets output_gain_hip. ~0.2-0.4 '
+                    'rad is typical for this robot; the hip limit is 30 deg (0.52 rad).'),
+    SearchParameter('knee_amplitude_rad', -0.4, 0.4, False,
+                    'half-range of the knee target, sets output_gain_knee; the sign picks the '
+                    'knee phase: > 0 flexes the knee while the thigh swings forward (antiphase '
+                    'with the hip target through w_hk), < 0 while it is behind.'),
+    SearchParameter('output_offset_hip', -0.25, 0.15, False,
+                    'hip target bias [rad]: < 0 carries the legs ahead of the trunk. Also '
+                    'theta_h0 of eq. 5.8.'),
+    SearchParameter('output_offset_knee', 0.0, 0.6, False,
+                    'knee flexion bias [rad]: the knee range is 0..50 deg (0..0.87 rad), so a '
+                    'symmetric rhythm needs a bias to flex at all. Also theta_k0 of eq. 5.9.'),
+    # --- entrainment: sensory feedback, eq. 5.8-5.9 (stance only), thesis sign (> 0 inhibits
+    # the extensor when the joint is past its standing angle). Relative to u0 = 1.
+    SearchParameter('feedback_hip_position_gain', 0.0, 4.0, False,
+                    'K_hp (eq. 5.8). With u0 = 1 the thesis\' 0.2 at u0 = 5 is 0.04; 2 lets a '
+                    '0.3 rad hip angle cancel 60 % of the tonic drive; a first study (0-2) ran '
+                    'to its top. Thesis 0.2.'),
+    SearchParameter('feedback_hip_velocity_gain', 0.0, 0.3, False,
+                    'K_hd [s] (eq. 5.8): hip rates are ~2 rad/s, so 0.3 is as strong as the top '
+                    'of K_hp. Thesis 0.2.'),
+    SearchParameter('feedback_knee_position_gain', 0.0, 2.0, False, 'K_kp (eq. 5.9). Thesis 0.5.'),
+    SearchParameter('feedback_knee_velocity_gain', 0.0, 0.3, False,
+                    'K_kd [s] (eq. 5.9). Thesis 0.5.'),
+    # --- local controllers, eq. 5.4-5.5, 5.10, 5.13-5.14 (Table 5.3). Each joint PD is
+    # searched as the natural frequency and damping ratio it gives the joint's own inertia
+    # I (a swing leg's, biped_sim's joint_inertias at the home pose): kp = I w^2,
+    # kd = 2 zeta I w (pd_gains). A command delay d bounds w (the loop is unstable once w d
+    # nears the PD's phase lead, about 1 rad); searched as kp and kd (v9), most points were
+    # far under- or over-damped, and only gains near w 40-50 rad/s stood 5 ms of latency.
+    *_pd_parameters('hip', 'hip pitch (eq. 5.4), I ~ 0.020 kg m^2', 'kp 300, kd 10'),
+    *_pd_parameters('knee', 'knee (eq. 5.5), I ~ 0.0074 kg m^2', 'kp 20, kd 0.5'),
+    *_pd_parameters('ankle', 'ankle pitch, joint line of eq. 5.10, I ~ 0.0010 kg m^2',
+                    'kp 50, kd 1'),
+    *_pd_parameters('hip_roll', 'hip roll (eq. 5.14), I ~ 0.020 kg m^2', 'kp 100, kd 1'),
+    *_pd_parameters('ankle_roll', 'ankle roll (eq. 5.13), I ~ 0.0010 kg m^2', 'kp 200, kd 2'),
+    SearchParameter('ankle_trunk_kp', 0.0, 60.0, False,
+                    'k_p2 [N m/rad] (eq. 5.10) trunk-pitch term; gravity\'s toppling '
+                    'stiffness is ~5.5 N m/rad, the 5 N m ankle saturation caps it. Thesis 25.'),
+    SearchParameter('ankle_trunk_kd', 0.0, 5.0, False, 'k_d2 [N m s/rad]. Thesis 1.'),
+    SearchParameter('ground_pitch_adaptation', 0.0, 1.0, False,
+                    'per-step gain of the ground-pitch estimate that tilts the ankle targets '
+                    'to the slope (posture_controller.controller.GroundPitchEstimate); 0 is '
+                    'the thesis\' level sole (eq. 5.11). Added in search space v4.'),
+    SearchParameter('slope_lean_gain', 0.0, 1.5, False,
+                    'trunk lean into the slope per rad of the ground-pitch estimate; 0 is the '
+                    'thesis\' upright trunk. A v4 study stalled at the foot of the 10 deg '
+                    'upslope with the trunk upright. Added in search space v5.'),
+    SearchParameter('uphill_hip_flexion_gain', 0.0, 2.0, False,
+                    'hip target shift towards flexion per rad of upslope in the ground-pitch '
+                    'estimate (posture_controller.laws.uphill_flexion_targets); 0 is the '
+                    'thesis. Every v4/v5 trial stepped in place at the foot of the 10 deg '
+                    'upslope; by hand, 1 rad/rad (with the knee gain 1) climbed it at 0.09 m/s. '
+                    'Added in search space v6.'),
+    SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
+                    'knee target shift towards flexion per rad of upslope (see the hip gain); '
+                    '0 is the thesis. Added in search space v6.'),
+    SearchParameter('heading_gain', 0.0, 0.5, False,
+                    'hip target offsets per rad of heading error (posture_controller.laws'
+                    '.heading_hip_offsets); 0 lets the heading drift, as in the thesis. A v6 '
+                    'best climbed +10 deg for 20 s, then turned +60 deg by 30 s and stalled '
+                    'across the slope. Added in search space v7.'),
+)
+"""The searched numbers. Fixed instead (FIXED_CPG): tonic_input u0 = 1, because the Matsuoka
+network is scale-invariant (u0 -> c u0 scales every state, so amplitude ~ u0 and frequency does
+not depend on it, Matsuoka 2011): with the output gains and the feedback gains searched
+relative to u0, a searched u0 would only add a redundant direction."""
+
+SEARCH_SPACE_BY_NAME = {p.name: p for p in SEARCH_SPACE}
+
+FIXED_CPG: dict[str, Any] = {'model': 'matsuoka', 'adaptation_source': 'output',
+                             'tonic_input': 1.0, 'w_knee_left_right': 0.0}
+"""CPG values every trial uses: the standard Matsuoka neuron (eq. 4.4; eq. 5.2's u-driven
+adaptation is not bounded), u0 = 1 (see SEARCH_SPACE), the thesis' network (no knee coupling)."""
+
+_CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_hip',
+               'output_offset_knee', 'feedback_hip_position_gain', 'feedback_hip_velocity_gain',
+               'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
+_CONTROLLER_DIRECT = ('ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
+                      'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
+                      'heading_gain')
+PD_JOINTS = {'hip': 'l_hip_pitch', 'knee': 'l_knee', 'ankle': 'l_ankle_pitch',
+             'hip_roll': 'l_hip_roll', 'ankle_roll': 'l_ankle_roll'}
+"""The controller's joint PDs ({prefix}_kp, {prefix}_kd, N m/rad and N m s/rad) and the joint
+whose inertia scales each (both legs are alike)."""
+_PD_SEARCHED = tuple(f'{prefix}_{kind}' for prefix in PD_JOINTS
+                     for kind in ('bandwidth', 'damping_ratio'))
+_PD_GAINS = tuple(f'{prefix}_{kind}' for prefix in PD_JOINTS for kind in ('kp', 'kd'))
+
+
+@functools.cache
+def pd_inertias() -> dict[str, float]:
+    """The inertia [kg m^2] each PD's joint turns at the home pose with the foot in the air
+    (biped_sim.simulator.BipedSim.joint_inertias), by PD prefix."""
+    sim = BipedSim()
+    sim.reset()
+    inertia = sim.joint_inertias()
+    return {prefix: float(inertia[JOINT_NAMES.index(joint)])
+            for prefix, joint in PD_JOINTS.items()}
+
+
+def pd_gains(values: Mapping[str, float]) -> dict[str, float]:
+    """The PD gains of the search point's bandwidths w and damping ratios zeta:
+    kp = I w^2, kd = 2 zeta I w (I from pd_inertias); PDs the point lacks are left out."""
+    gains = {}
+    for prefix, inertia in pd_inertias().items():
+        if f'{prefix}_bandwidth' in values:
+            w = float(values[f'{prefix}_bandwidth'])
+            gains[f'{prefix}_kp'] = inertia * w * w
+            gains[f'{prefix}_kd'] = 2.0 * float(values[f'{prefix}_damping_ratio']) * inertia * w
+    return gains
+
+
+def pd_point(gains: Mapping[str, float]) -> dict[str, float]:
+    """The inverse of pd_gains: w = sqrt(kp / I), zeta = kd / (2 sqrt(kp I)), for the PDs
+    whose kp (> 0) and kd `gains` has."""
+    point = {}
+    for prefix, inertia in pd_inertias().items():
+        kp, kd = gains.get(f'{prefix}_kp'), gains.get(f'{prefix}_kd')
+        if kp is not None and kd is not None and float(kp) > 0:
+            point[f'{prefix}_bandwidth'] = math.sqrt(float(kp) / inertia)
+            point[f'{prefix}_damping_ratio'] = float(kd) / (2.0 * math.sqrt(float(kp) * inertia))
+    return point
+
+
+def controller_from_search_point(values: Mapping[str, float]) -> dict[str, float]:
+    """The posture_controller_node parameters of a search point: the directly searched ones
+    and the PD gains (pd_gains). A trial of an older search space that searched kp and kd
+    directly gives them as they are; a key the point lacks keeps the base preset's value."""
+    controller = {name: float(values[name]) for name in _CONTROLLER_DIRECT + _PD_GAINS
+                  if name in values}
+    controller.update(pd_gains(values))
+    return controller
+
+
+PROBE_TAU_S = 0.05
+"""tau of the probe run that measures the network shape's frequency and amplitudes."""
+PROBE_DURATION_S = 12.0
+PROBE_DT_S = 0.002
+MIN_TAU_S = 0.01
+"""Shortest tau accepted (the CPG integrates in steps of up to 2 ms)."""
+MAX_OUTPUT_GAIN = 10.0
+"""Largest |output gain| (PARAMETER_SPECS range); a shape whose knee barely moves needs more."""
+MIN_PROBE_AMPLITUDE = 0.02
+"""Smallest half-range (with u0 = 1) of a probe's hip output that counts as an oscillation."""
+
+
+class NotOscillating(ValueError):
+    """A search point's CPG network does not oscillate (or needs values out of range)."""
+
+
+def extensor_flexor_bounds(tau: float, tau_adaptation: float,
+                           adaptation_gain: float) -> tuple[float, float]:
+    """(lo, hi) of w_ef for a two-neuron oscillation: 1 + tau/tau' < w_ef < 1 + beta.
+
+    Eq. 4.21 and Matsuoka (2011); empty (lo >= hi) when beta <= tau/tau'.
+    """
+    return 1.0 + tau / tau_adaptation, 1.0 + adaptation_gain
+
+
+def probe_network(cpg_values: Mapping[str, Any], duration_s: float = PROBE_DURATION_S,
+                  dt: float = PROBE_DT_S) -> dict[str, float]:
+    """Run a CPG alone (no feedback) and measure its last half.
+
+    Returns {'frequency_hz' (0.0 unless a sustained rhythm, cpg_generator.analysis
+    .is_oscillating), 'hip_amplitude', 'knee_amplitude'} (half-ranges of the left hip and knee
+    targets).
+    """
+    from cpg_generator.analysis import amplitude, frequency_hz, is_oscillating, run_isolated
+    from cpg_generator.factory import create_cpg
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', OscillationConditionWarning)
+        cpg = create_cpg(dict(cpg_values))
+    _, targets = run_isolated(cpg, duration_s, dt)
+    hip = targets[len(targets) // 2:, 0]
+    knee = targets[len(targets) // 2:, 1]
+    frequency = 0.0
+    if is_oscillating(hip, dt, MIN_PROBE_AMPLITUDE * abs(cpg_values.get('output_gain_hip', 1.0))):
+        frequency = frequency_hz(hip, dt)
+    return {'frequency_hz': frequency, 'hip_amplitude': amplitude(hip),
+            'knee_amplitude': amplitude(knee)}
+
+
+def _probe_shape(values: Mapping[str, float]) -> tuple[dict[str, Any], float, dict]:
+    """(the CPG values the shape fixes, tau'/tau, the probe's measurements) of the network
+    shape in `values` (the direct CPG keys, adaptation_time_ratio, w_extensor_flexor_fraction),
+    run alone at tau = PROBE_TAU_S with unit output gains and no feedback. Raises
+    NotOscillating when it does not oscillate."""
+    cpg = dict(FIXED_CPG)
+    for name in _CPG_DIRECT:
+        cpg[name] = float(values[name])
+    ratio = float(values['adaptation_time_ratio'])
+    lo, hi = extensor_flexor_bounds(1.0, ratio, float(values['adaptation_gain']))
+    cpg['w_extensor_flexor'] = lo + float(values['w_extensor_flexor_fraction']) * (hi - lo)
+    probe_values = dict(cpg, tau_membrane=PROBE_TAU_S, tau_adaptation=ratio * PROBE_TAU_S,
+                        output_gain_hip=1.0, output_gain_knee=1.0, output_offset_hip=0.0,
+                        output_offset_knee=0.0)
+    for name in _CPG_DIRECT:
+        if name.startswith('feedback_'):
+            probe_values[name] = 0.0
+    probe = probe_network(probe_values)
+    if probe['frequency_hz'] <= 0.0:
+        raise NotOscillating('the isolated network settles (no sustained rhythm)')
+    return cpg, ratio, probe
+
+
+def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], dict]:
+    """The cpg_node parameters of a search point, and the probe's measurements.
+
+    The network shape (tau'/tau, beta, w_ef fraction, w_hk, w_lr) is run once at tau =
+    PROBE_TAU_S with unit output gains; from its frequency f_p and hip/knee half-ranges A_h,
+    A_k: tau = PROBE_TAU_S f_p / cpg_frequency_hz, tau' = ratio tau (same shape, so the same
+    w_ef), output_gain_hip = hip_amplitude_rad / A_h, output_gain_knee = knee_amplitude_rad /
+    A_k. The feedback reference posture theta_h0, theta_k0 (eq. 5.8-5.9) is the pattern's
+    centre (the output offsets), so the feedback acts about the gait's mean posture.
+    Raises NotOscillating when the shape does not oscillate or the scaling leaves the
+    parameter ranges.
+    """
+    missing = [p.name for p in SEARCH_SPACE if p.name not in values
+               and p.name not in _CONTROLLER_DIRECT + _PD_SEARCHED]
+    if missing:
+        raise ValueError(f'search point lacks {missing}')
+    cpg, ratio, probe = _probe_shape(values)
+    tau = PROBE_TAU_S * probe['frequency_hz'] / float(values['cpg_frequency_hz'])
+    if tau < MIN_TAU_S:
+        raise NotOscillating(f'tau_membrane={tau:.4f} s below {MIN_TAU_S} s')
+    cpg['tau_membrane'] = tau
+    cpg['tau_adaptation'] = ratio * tau
+    gains = {}
+    for joint, amplitude_key in (('hip', 'hip_amplitude'), ('knee', 'knee_amplitude')):
+        gain = float(values[f'{joint}_amplitude_rad']) / max(probe[amplitude_key], 1e-9)
+        if abs(gain) > MAX_OUTPUT_GAIN:
+            raise NotOscillating(f'output_gain_{joint}={gain:.2f} beyond +-{MAX_OUTPUT_GAIN} '
+                                 f'(the {joint} output barely moves)')
+        gains[f'output_gain_{joint}'] = gain
+    cpg.update(gains)
+    cpg['standing_hip_angle'] = cpg['output_offset_hip']
+    cpg['standing_knee_angle'] = cpg['output_offset_knee']
+    return cpg, probe
+
+
+def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
+    """The point of SEARCH_SPACE that cpg_from_search_point maps to `preset`'s CPG and
+    controller (the inverse of preset_overrides), for a warm start from a preset file.
+
+    The probe is run on the preset's network shape as cpg_from_search_point runs it, so the
+    point maps back to the same tau, tau' and output gains. Values are clipped into the
+    ranges. Raises NotOscillating when the preset's network does not oscillate.
+    """
+    cpg, controller = preset.get(CPG, {}), preset.get(CONTROLLER, {})
+    ratio = float(cpg['tau_adaptation']) / float(cpg['tau_membrane'])
+    lo, hi = extensor_flexor_bounds(1.0, ratio, float(cpg['adaptation_gain']))
+    point = {name: float(cpg[name]) for name in _CPG_DIRECT}
+    point['adaptation_time_ratio'] = ratio
+    point['w_extensor_flexor_fraction'] = (float(cpg['w_extensor_flexor']) - lo) / (hi - lo)
+    _, _, probe = _probe_shape(point)
+    point['cpg_frequency_hz'] = PROBE_TAU_S * probe['frequency_hz'] / float(cpg['tau_membrane'])
+    point['hip_amplitude_rad'] = float(cpg['output_gain_hip']) * probe['hip_amplitude']
+    point['knee_amplitude_rad'] = float(cpg['output_gain_knee']) * probe['knee_amplitude']
+    for name in _CONTROLLER_DIRECT:
+        if name in controller:
+            point[name] = float(controller[name])
+    point.update(pd_point(controller))
+    return {p.name: min(max(point[p.name], p.low), p.high) for p in SEARCH_SPACE
+            if p.name in point}
+
+
+def preset_overrides(values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
+    """Node parameters {node: {name: value}} of one point of SEARCH_SPACE (trial params).
+
+    See cpg_from_search_point for the CPG, controller_from_search_point for the controller.
+    Raises NotOscillating for a point whose CPG cannot oscillate.
+    """
+    cpg, _ = cpg_from_search_point(values)
+    return {CPG: cpg, CONTROLLER: controller_from_search_point(values)}
+
+
+def apply_overrides(base: Mapping[str, Mapping[str, Any]],
+                    overrides: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """A deep copy of preset `base` with the `overrides` sections' keys replaced."""
+    preset = {node: dict(section) for node, section in copy.deepcopy(dict(base)).items()}
+    for node, section in overrides.items():
+        preset.setdefault(node, {}).update(section)
+    return preset
