@@ -3,7 +3,8 @@
 Pure core (numpy + yaml, no ROS): Matsuoka neurons, networks and the four-oscillator CPG
 (:mod:`.matsuoka`), Van der Pol oscillators and their four-oscillator CPG
 (:mod:`.van_der_pol`), oscillation conditions (:mod:`.conditions`), trace analysis
-(:mod:`.analysis`), parameter specs and presets (:mod:`.params`), and the ``oscillator_lab``
+(:mod:`.analysis`), parameter specs and presets (:mod:`.params`), a Matsuoka CPG asked for by
+its frequency and amplitudes (:mod:`.rhythm`), and the ``oscillator_lab``
 command line tool (:mod:`.oscillator_lab`).
 """
 

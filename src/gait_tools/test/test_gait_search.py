@@ -14,15 +14,15 @@ from biped_sim.terrain import TerrainSpec
 from cpg_generator.analysis import frequency_hz, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
+from cpg_generator.rhythm import NotOscillating
 from gait_tools import gait_eval, gait_search
 from gait_tools.gait_search.preset_file import preset_text
 from gait_tools.gait_search.scenarios import SCENARIOS, random_world
 from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rollout_score,
                                             slope_rhythm_term, trial_score)
-from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, NotOscillating,
-                                          apply_overrides, cpg_from_search_point, pd_gains,
-                                          pd_inertias, pd_point, preset_overrides,
-                                          search_point_from_preset)
+from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, apply_overrides,
+                                          cpg_from_search_point, pd_gains, pd_inertias, pd_point,
+                                          preset_overrides, search_point_from_preset)
 from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start
 from gait_tools.harness import ClosedLoop, load_preset
 

@@ -7,12 +7,11 @@ import copy
 import dataclasses
 import functools
 import math
-import warnings
 from collections.abc import Mapping
 from typing import Any
 
 from biped_sim.simulator import JOINT_NAMES, BipedSim
-from cpg_generator.conditions import OscillationConditionWarning
+from cpg_generator.rhythm import extensor_flexor_bounds, matsuoka_for_rhythm, rhythm_of
 
 
 SEARCH_SPACE_VERSION = 12
@@ -213,107 +212,36 @@ def controller_from_search_point(values: Mapping[str, float]) -> dict[str, float
     return controller
 
 
-PROBE_TAU_S = 0.05
-"""tau of the probe run that measures the network shape's frequency and amplitudes."""
-PROBE_DURATION_S = 12.0
-PROBE_DT_S = 0.002
-MIN_TAU_S = 0.01
-"""Shortest tau accepted (the CPG integrates in steps of up to 2 ms)."""
-MAX_OUTPUT_GAIN = 10.0
-"""Largest |output gain| (PARAMETER_SPECS range); a shape whose knee barely moves needs more."""
-MIN_PROBE_AMPLITUDE = 0.02
-"""Smallest half-range (with u0 = 1) of a probe's hip output that counts as an oscillation."""
-
-
-class NotOscillating(ValueError):
-    """A search point's CPG network does not oscillate (or needs values out of range)."""
-
-
-def extensor_flexor_bounds(tau: float, tau_adaptation: float,
-                           adaptation_gain: float) -> tuple[float, float]:
-    """(lo, hi) of w_ef for a two-neuron oscillation: 1 + tau/tau' < w_ef < 1 + beta.
-
-    Eq. 4.21 and Matsuoka (2011); empty (lo >= hi) when beta <= tau/tau'.
-    """
-    return 1.0 + tau / tau_adaptation, 1.0 + adaptation_gain
-
-
-def probe_network(cpg_values: Mapping[str, Any], duration_s: float = PROBE_DURATION_S,
-                  dt: float = PROBE_DT_S) -> dict[str, float]:
-    """Run a CPG alone (no feedback) and measure its last half.
-
-    Returns {'frequency_hz' (0.0 unless a sustained rhythm, cpg_generator.analysis
-    .is_oscillating), 'hip_amplitude', 'knee_amplitude'} (half-ranges of the left hip and knee
-    targets).
-    """
-    from cpg_generator.analysis import amplitude, frequency_hz, is_oscillating, run_isolated
-    from cpg_generator.factory import create_cpg
-    with warnings.catch_warnings():
-        warnings.simplefilter('ignore', OscillationConditionWarning)
-        cpg = create_cpg(dict(cpg_values))
-    _, targets = run_isolated(cpg, duration_s, dt)
-    hip = targets[len(targets) // 2:, 0]
-    knee = targets[len(targets) // 2:, 1]
-    frequency = 0.0
-    if is_oscillating(hip, dt, MIN_PROBE_AMPLITUDE * abs(cpg_values.get('output_gain_hip', 1.0))):
-        frequency = frequency_hz(hip, dt)
-    return {'frequency_hz': frequency, 'hip_amplitude': amplitude(hip),
-            'knee_amplitude': amplitude(knee)}
-
-
-def _probe_shape(values: Mapping[str, float]) -> tuple[dict[str, Any], float, dict]:
-    """(the CPG values the shape fixes, tau'/tau, the probe's measurements) of the network
-    shape in `values` (the direct CPG keys, adaptation_time_ratio, w_extensor_flexor_fraction),
-    run alone at tau = PROBE_TAU_S with unit output gains and no feedback. Raises
-    NotOscillating when it does not oscillate."""
+def _network(values: Mapping[str, float]) -> tuple[dict[str, Any], float]:
+    """(the Matsuoka values a search point fixes before its rhythm: FIXED_CPG, the direct CPG
+    keys and w_ef from its fraction, tau'/tau) of `values`."""
     cpg = dict(FIXED_CPG)
     for name in _CPG_DIRECT:
         cpg[name] = float(values[name])
     ratio = float(values['adaptation_time_ratio'])
     lo, hi = extensor_flexor_bounds(1.0, ratio, float(values['adaptation_gain']))
     cpg['w_extensor_flexor'] = lo + float(values['w_extensor_flexor_fraction']) * (hi - lo)
-    probe_values = dict(cpg, tau_membrane=PROBE_TAU_S, tau_adaptation=ratio * PROBE_TAU_S,
-                        output_gain_hip=1.0, output_gain_knee=1.0, output_offset_hip=0.0,
-                        output_offset_knee=0.0)
-    for name in _CPG_DIRECT:
-        if name.startswith('feedback_'):
-            probe_values[name] = 0.0
-    probe = probe_network(probe_values)
-    if probe['frequency_hz'] <= 0.0:
-        raise NotOscillating('the isolated network settles (no sustained rhythm)')
-    return cpg, ratio, probe
+    return cpg, ratio
 
 
 def cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], dict]:
     """The cpg_node parameters of a search point, and the probe's measurements.
 
-    The network shape (tau'/tau, beta, w_ef fraction, w_hk, w_lr) is run once at tau =
-    PROBE_TAU_S with unit output gains; from its frequency f_p and hip/knee half-ranges A_h,
-    A_k: tau = PROBE_TAU_S f_p / cpg_frequency_hz, tau' = ratio tau (same shape, so the same
-    w_ef), output_gain_hip = hip_amplitude_rad / A_h, output_gain_knee = knee_amplitude_rad /
-    A_k. The feedback reference posture theta_h0, theta_k0 (eq. 5.8-5.9) is the pattern's
-    centre (the output offsets), so the feedback acts about the gait's mean posture.
-    Raises NotOscillating when the shape does not oscillate or the scaling leaves the
-    parameter ranges.
+    The network shape (tau'/tau, beta, w_ef fraction, w_hk, w_lr) gets the point's rhythm from
+    cpg_generator.rhythm.matsuoka_for_rhythm: tau and tau' for cpg_frequency_hz, the output
+    gains for hip_amplitude_rad and knee_amplitude_rad. The feedback reference posture
+    theta_h0, theta_k0 (eq. 5.8-5.9) is the pattern's centre (the output offsets), so the
+    feedback acts about the gait's mean posture. Raises NotOscillating when the shape does not
+    oscillate or the scaling leaves the parameter ranges.
     """
     missing = [p.name for p in SEARCH_SPACE if p.name not in values
                and p.name not in _CONTROLLER_DIRECT + _PD_SEARCHED]
     if missing:
         raise ValueError(f'search point lacks {missing}')
-    cpg, ratio, probe = _probe_shape(values)
-    tau = PROBE_TAU_S * probe['frequency_hz'] / float(values['cpg_frequency_hz'])
-    if tau < MIN_TAU_S:
-        raise NotOscillating(f'tau_membrane={tau:.4f} s below {MIN_TAU_S} s')
-    cpg['tau_membrane'] = tau
-    cpg['tau_adaptation'] = ratio * tau
-    gains = {}
-    for joint, amplitude_key in (('hip', 'hip_amplitude'), ('knee', 'knee_amplitude')):
-        gain = float(values[f'{joint}_amplitude_rad']) / max(probe[amplitude_key], 1e-9)
-        if abs(gain) > MAX_OUTPUT_GAIN:
-            raise NotOscillating(f'output_gain_{joint}={gain:.2f} beyond +-{MAX_OUTPUT_GAIN} '
-                                 f'(the {joint} output barely moves)')
-        gains[f'output_gain_{joint}'] = gain
-    cpg.update(gains)
+    network, ratio = _network(values)
+    cpg, probe = matsuoka_for_rhythm(network, float(values['cpg_frequency_hz']),
+                                     float(values['hip_amplitude_rad']),
+                                     float(values['knee_amplitude_rad']), ratio)
     cpg['standing_hip_angle'] = cpg['output_offset_hip']
     cpg['standing_knee_angle'] = cpg['output_offset_knee']
     return cpg, probe
@@ -323,8 +251,9 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     """The point of SEARCH_SPACE that cpg_from_search_point maps to `preset`'s CPG and
     controller (the inverse of preset_overrides), for a warm start from a preset file.
 
-    The probe is run on the preset's network shape as cpg_from_search_point runs it, so the
-    point maps back to the same tau, tau' and output gains. Values are clipped into the
+    The rhythm is measured on the preset's network shape (cpg_generator.rhythm.rhythm_of) as
+    cpg_from_search_point sets it, so the point maps back to the same tau, tau' and output
+    gains. Values are clipped into the
     ranges. Raises NotOscillating when the preset's network does not oscillate.
     """
     cpg, controller = preset.get(CPG, {}), preset.get(CONTROLLER, {})
@@ -333,10 +262,12 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     point = {name: float(cpg[name]) for name in _CPG_DIRECT}
     point['adaptation_time_ratio'] = ratio
     point['w_extensor_flexor_fraction'] = (float(cpg['w_extensor_flexor']) - lo) / (hi - lo)
-    _, _, probe = _probe_shape(point)
-    point['cpg_frequency_hz'] = PROBE_TAU_S * probe['frequency_hz'] / float(cpg['tau_membrane'])
-    point['hip_amplitude_rad'] = float(cpg['output_gain_hip']) * probe['hip_amplitude']
-    point['knee_amplitude_rad'] = float(cpg['output_gain_knee']) * probe['knee_amplitude']
+    network, _ = _network(point)
+    rhythm = rhythm_of({**network, **{name: cpg[name] for name in (
+        'tau_membrane', 'tau_adaptation', 'output_gain_hip', 'output_gain_knee')}})
+    point['cpg_frequency_hz'] = rhythm['frequency_hz']
+    point['hip_amplitude_rad'] = rhythm['hip_amplitude_rad']
+    point['knee_amplitude_rad'] = rhythm['knee_amplitude_rad']
     for name in _CONTROLLER_DIRECT:
         if name in controller:
             point[name] = float(controller[name])

@@ -13,13 +13,13 @@ from pathlib import Path
 from typing import Any
 
 from cpg_generator.conditions import OscillationConditionWarning
+from cpg_generator.rhythm import NotOscillating
 
 from gait_tools.gait_search.scenarios import SCENARIOS
 from gait_tools.gait_search.scoring import GATE_SCENARIO, NOT_OSCILLATING_SCORE, evaluate_preset
-from gait_tools.gait_search.space import (CONTROLLER, CPG, NotOscillating, SEARCH_SPACE,
-                                          SearchParameter, apply_overrides,
-                                          controller_from_search_point, cpg_from_search_point,
-                                          pd_point)
+from gait_tools.gait_search.space import (CONTROLLER, CPG, SEARCH_SPACE, SearchParameter,
+                                          apply_overrides, controller_from_search_point,
+                                          cpg_from_search_point, pd_point)
 
 
 def suggest(trial, fixed: Mapping[str, float] | None = None) -> dict[str, float]:
