@@ -11,7 +11,9 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
 
 - level ground, 60 s: targets no fall, stride_cv < 0.05, mean speed >= 0.10 m/s;
 - slope_down_up at 10 deg (downhill part 1 m and 2 m), 60 s: no fall, and the CPG
-  frequency on the upslope below the downslope one (thesis Fig. 5.17/5.18);
+  frequency on the upslope below the downslope one (thesis Fig. 5.17/5.18); (not with
+  --quick) the same with 0.002 rad of IMU noise at five seeds, since a walk is chaotic and one
+  run of the V says little (a change in the 5th digit of a gain decides whether it crosses);
 - plain slopes of +5, -5, +10, -10 deg, 30 s;
 - uneven ground of 2, 3 and 5 mm roughness at seeds 0, 3, 4, 5, 6 (not the search's 1, 2), 30 s;
 - pushes forward, backward, left and right of 0.2-1.0 N s at four times spread over a
@@ -58,6 +60,8 @@ PUSH_IMPULSES_NS = (0.2, 0.4, 0.6, 0.8, 1.0)
 PUSH_DIRECTIONS = ('forward', 'backward', 'left', 'right')
 ROUGHNESS_M = (0.002, 0.003, 0.005)
 SEEDS = (0, 3, 4, 5, 6)
+V_NOISE_RAD = 0.002
+V_NOISE_SEEDS = (1, 2, 3, 4, 5)
 """Height-field seeds; 1 and 2 are left out because the search's rollouts use them."""
 
 
@@ -108,6 +112,8 @@ class Case:
             parts.append(f'--transition-m {self.transition_m:g}')
         if self.kind == 'uneven':
             parts.append(f'--roughness {self.roughness_m:g} --seed {self.seed}')
+        elif self.seed:
+            parts.append(f'--seed {self.seed}')
         parts.append(f'--duration {self.duration_s:g}')
         if self.push:
             parts.append(f'--push-time {self.push[0]:g} --push-impulse {self.push[1]:g} '
@@ -156,6 +162,14 @@ def build_cases(preset: str, quick: bool) -> list[Case]:
     for transition in ((1.0,) if quick else (1.0, 2.0)):
         cases.append(Case('slope_down_up', f'10 deg, down {transition:g} m', preset, level_s,
                           'slope_down_up', 10.0, transition))
+    if not quick:
+        # the same V with a little IMU noise, five seeds: one run of a chaotic walk says little
+        for transition in (1.0, 2.0):
+            for seed in V_NOISE_SEEDS:
+                cases.append(Case('v_noise', f'10 deg, down {transition:g} m, IMU noise '
+                                  f'{V_NOISE_RAD:g} rad seed {seed}', preset, level_s,
+                                  'slope_down_up', 10.0, transition, seed=seed,
+                                  imu_noise_rad=V_NOISE_RAD))
     for slope in (5.0, -5.0, 10.0, -10.0):
         cases.append(Case('slope', f'{slope:+g} deg', preset, slope_s, 'slope', slope))
     for roughness in ROUGHNESS_M:
@@ -229,12 +243,20 @@ def _row(r: dict) -> str:
             f"{_f(r['cpg_frequency_hz'], 2)} | {_f(r['step_frequency_hz'], 2)} |")
 
 
+def _upslope_slower(r: dict) -> bool:
+    """Whether a slope_down_up run's CPG ran slower on the upslope (thesis Fig. 5.18)."""
+    segments = {s['name']: s for s in r['segments'] or []}
+    f_down = segments.get('down', {}).get('cpg_frequency_hz')
+    f_up = segments.get('up', {}).get('cpg_frequency_hz')
+    return f_down is not None and f_up is not None and 0 < f_up < f_down
+
+
 def _v_line(r: dict) -> str:
     """A slope_down_up run's rhythm and speed on each slope (thesis Fig. 5.17/5.18)."""
     segments = {s['name']: s for s in r['segments'] or []}
     down, up = segments.get('down', {}), segments.get('up', {})
     f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
-    lower = f_down is not None and f_up is not None and 0 < f_up < f_down
+    lower = _upslope_slower(r)
     fell = f"fell at {r['fall_time_s']:.1f} s" if r['fell'] else 'no fall'
     return (f"{fell}; down CPG {_f(f_down, 2)} Hz at {_f(down.get('mean_speed_mps'))} m/s "
             f"({_f(down.get('duration_s'), 1)} s), up CPG {_f(f_up, 2)} Hz at "
@@ -266,6 +288,16 @@ def report(results: list[dict]) -> str:
         out += [_row(r) for r in sdu]
         out.append('')
         out += [f"- {r['case']['label']}: {_v_line(r)}" for r in sdu]
+        out.append('')
+    noisy = by_group.get('v_noise', [])
+    if noisy:
+        out += [f'## The same V with {V_NOISE_RAD:g} rad of IMU noise, seeds '
+                f"{', '.join(str(k) for k in V_NOISE_SEEDS)}: "
+                f"{sum(not r['fell'] for r in noisy)}/{len(noisy)} without a fall, "
+                f"{sum(_upslope_slower(r) for r in noisy)} with the upslope CPG slower", HEADER]
+        out += [_row(r) for r in noisy]
+        out.append('')
+        out += [f"- {r['case']['label']}: {_v_line(r)}" for r in noisy]
         out.append('')
     ablation = by_group.get('ablation', [])
     if ablation:

@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 import signal
 import subprocess
 import sys
@@ -16,7 +17,8 @@ from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
 from cpg_generator.rhythm import NotOscillating
 from gait_tools import gait_eval, gait_search
-from gait_tools.gait_search.preset_file import preset_text
+from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, history_path, preset_text,
+                                                rounded)
 from gait_tools.gait_search.scenarios import SCENARIOS, random_world
 from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rollout_score,
                                             slope_rhythm_term, trial_score)
@@ -150,7 +152,15 @@ def test_preset_text_reads_back_and_keeps_the_base():
     assert text.startswith('# test header')
     document = yaml.safe_load(text)
     expected = apply_overrides(base, preset_overrides(MIDDLE))
-    assert {n: s['ros__parameters'] for n, s in document.items()} == expected
+    # one value per line, floats rounded to SIGNIFICANT_DIGITS, each with its unit
+    assert {n: s['ros__parameters'] for n, s in document.items()} == \
+        {n: {k: rounded(v) for k, v in s.items()} for n, s in expected.items()}
+    assert rounded(0.05812187777251009) == 0.05812 and SIGNIFICANT_DIGITS == 4
+    lines = {line.split(':')[0].strip(): line for line in text.splitlines() if ': ' in line}
+    assert '# [s] derived' in lines['tau_membrane']
+    assert '# [N m/rad] derived' in lines['hip_kp']
+    assert '# [N m s/rad] derived' in lines['hip_kd']
+    assert '[' not in lines['w_hip_knee'].split('#')[1].split('searched')[0]   # dimensionless
     # searched keys are the point's (the PD gains from its bandwidths); the rest stay the base's
     assert expected['posture_controller_node']['hip_roll_kp'] == \
         pytest.approx(pd_gains(MIDDLE)['hip_roll_kp'])
@@ -170,13 +180,19 @@ def test_tiny_search_writes_a_loadable_preset_and_resumes(tmp_path, capsys):
     study = optuna.load_study(study_name='tiny', storage=storage)
     assert len(study.trials) == 3
     text = out.read_text()
-    # how it was found: the study, its run (trials, seed) and the command
-    assert "study 'tiny'" in text and '3 trials' in text and 'seed 3,' in text
-    assert 'gait_search --trials 3' in text
+    # a short header: the study, the trial count, the seed and the command; the rollouts and
+    # the search runs in the history file next to it
+    header = re.sub(r'\n#\s+', ' ', text)   # the header's wrapped lines joined
+    assert "study 'tiny'" in header and '3 complete trials, seed 3,' in header
+    assert 'gait_search --trials 3' in header and 'found.history.txt' in header
+    history = history_path(out).read_text()
+    assert history_path(out).name == 'found.history.txt'
+    assert '3 trials' in history and 'seed 3,' in history and 'gait_search --trials 3' in history
+    assert 'level' in history and 'uneven_s1' in history
     preset = load_preset(str(out))
     best = study.best_trial
     assert preset['cpg_node']['tau_membrane'] == \
-        preset_overrides(best.params)['cpg_node']['tau_membrane']
+        rounded(preset_overrides(best.params)['cpg_node']['tau_membrane'])
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', OscillationConditionWarning)
         result = ClosedLoop(preset, TerrainSpec()).run(0.3)
@@ -245,9 +261,10 @@ def test_a_chosen_trial_is_written_with_a_note(tmp_path, capsys):
     assert gait_search.main(args + ['--trial', str(chosen.number),
                                     '--note', 'picked on held-out runs']) == 0
     text = out.read_text()
-    assert f'Trial {chosen.number} of study' in text and 'Note: picked on held-out runs' in text
+    assert f'trial {chosen.number} of study' in text and 'Note: picked on held-out runs' in text
+    assert f'Trial {chosen.number} of study' in history_path(out).read_text()
     assert load_preset(str(out))['cpg_node']['tau_membrane'] == \
-        preset_overrides(chosen.params)['cpg_node']['tau_membrane']
+        rounded(preset_overrides(chosen.params)['cpg_node']['tau_membrane'])
     capsys.readouterr()
     assert gait_search.main(args + ['--trial', '999']) == 2
     assert capsys.readouterr().err.strip().splitlines()[-1] == \

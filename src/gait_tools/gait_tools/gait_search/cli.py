@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from gait_tools.harness import load_preset
-from gait_tools.gait_search.preset_file import describe_rollouts, write_preset
+from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
+                                                write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
 from gait_tools.gait_search.space import (CPG, SEARCH_SPACE_BY_NAME, SEARCH_SPACE_VERSION,
                                           search_point_from_preset)
@@ -273,13 +274,27 @@ def main(argv=None) -> int:
     print('\n'.join(summary))
     if args.out:
         name = Path(args.out).name
+        runs = study.user_attrs.get('runs', [])
+        seeds = ', '.join(str(s) for s in sorted({run['seed'] for run in runs}))
         header = [
-            f'Preset found by gait_search (gait_tools.gait_search); written {_now()} by:',
+            f'{name}: found by gait_search, {which} {best.number} of study {args.study!r} '
+            f'(score {best.value:+.3f}; {len(complete)} complete trials, seed {seeds}, search '
+            f'space v{settings["search_space_version"]}). Written by:',
             f'  {command}',
             'A ROS 2 params file for cpg_node and posture_controller_node (--ros-args '
             f'--params-file {name}) and gait_eval (--params {name}).',
-            f'Base preset: {args.base}. Keys commented "searched", "derived" or "fixed" were set '
-            "by the search, the others are the base's.",
+            f'Base preset {args.base}: values marked searched, derived or fixed were set by the '
+            'search, the others are the base\'s. Floats rounded to '
+            f'{SIGNIFICANT_DIGITS} significant digits, units in brackets.',
+            f'Isolated CPG (no feedback): {best.params["cpg_frequency_hz"]:.3f} Hz, hip target '
+            f'+-{best.params["hip_amplitude_rad"]:.3f} rad, knee +-'
+            f'{abs(best.params["knee_amplitude_rad"]):.3f} rad (before the joint limits).',
+            f'The rollouts it was scored on and the search runs behind it: '
+            f'{history_path(name).name}.',
+        ] + ([f'Note: {args.note}'] if args.note else [])
+        history = [
+            f'How {name} was found: gait_search, written {_now()} by',
+            f'  {command}',
             f'Objective: gait_tools.gait_search.scoring.trial_score (search space v'
             f'{settings["search_space_version"]}) of the rollout scores (rollout_score) over '
             f'{", ".join(scenarios)}, {args.duration:g} s each.',
@@ -287,14 +302,11 @@ def main(argv=None) -> int:
             f'complete trials; the best scores {study.best_value:+.4f}), score '
             f'{best.value:+.4f}; its rollouts:',
         ] + describe_rollouts(rollouts) + [
-            f'Isolated CPG (no feedback): {best.params["cpg_frequency_hz"]:.3f} Hz, hip target '
-            f'+-{best.params["hip_amplitude_rad"]:.3f} rad, knee +-'
-            f'{abs(best.params["knee_amplitude_rad"]):.3f} rad (before the joint limits).',
-            'How it was found (search runs, oldest first; warm starts seed a new study with the '
-            "previous study's best points):",
+            'Search runs, oldest first (warm starts seed a new study with the previous study\'s '
+            'best points):',
         ] + describe_runs(storage, args.study) + ([f'Note: {args.note}'] if args.note else [])
-        write_preset(args.out, base, best.params, header)
-        print(f'gait_search: wrote {args.out}', file=sys.stderr)
+        write_preset(args.out, base, best.params, header, history)
+        print(f'gait_search: wrote {args.out} and {history_path(args.out)}', file=sys.stderr)
     return 0
 
 

@@ -1,5 +1,6 @@
-"""gait_search's preset files: a ROS 2 params file of a search point, each value commented
-with where it comes from, that reads back as written."""
+"""gait_search's preset files: a ROS 2 params file of a search point, one value per line rounded
+to SIGNIFICANT_DIGITS with its unit and where it comes from, under a short header; the long
+account of how it was found goes into a history file next to it."""
 from __future__ import annotations
 
 import math
@@ -10,8 +11,35 @@ from typing import Any
 
 import yaml
 
-from gait_tools.gait_search.space import (CPG, FIXED_CPG, PD_JOINTS, SEARCH_SPACE_BY_NAME,
-                                          apply_overrides, preset_overrides)
+from cpg_generator.params import PARAMETER_SPECS as CPG_SPECS
+from posture_controller.parameters import SPECS_BY_NAME as CONTROLLER_SPECS
+
+from gait_tools.gait_search.space import (CONTROLLER, CPG, FIXED_CPG, PD_JOINTS,
+                                          SEARCH_SPACE_BY_NAME, apply_overrides,
+                                          preset_overrides)
+
+SIGNIFICANT_DIGITS = 4
+"""Floats are written rounded to this many significant digits: a gain known to 0.05 % is known
+better than the gait depends on it (the search's exact values stay in its study)."""
+HISTORY_SUFFIX = '.history.txt'
+"""write_preset's history file: `found.yaml` -> `found.history.txt`."""
+
+
+def rounded(value: Any) -> Any:
+    """`value` with every float rounded to SIGNIFICANT_DIGITS (lists too); others unchanged."""
+    if isinstance(value, float) and math.isfinite(value):
+        return float(f'{value:.{SIGNIFICANT_DIGITS}g}')
+    if isinstance(value, list):
+        return [rounded(v) for v in value]
+    return value
+
+
+def parameter_unit(node: str, name: str) -> str:
+    """The unit of a node's parameter from its package's specs ('' for dimensionless, strings
+    and parameters without a spec)."""
+    specs = {CPG: CPG_SPECS, CONTROLLER: CONTROLLER_SPECS}.get(node, {})
+    unit = getattr(specs.get(name), 'unit', '')
+    return '' if unit in ('1', '') else unit
 
 
 def _yaml_scalar(value: Any) -> str:
@@ -37,15 +65,18 @@ def _yaml_scalar(value: Any) -> str:
 
 def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
                     overrides: Mapping[str, Mapping[str, Any]]) -> str:
+    """Where the value of `name` comes from: the base, the search (and its range), fixed by the
+    search, or derived from searched numbers; with the base's value."""
     searched = name in overrides.get(node, {})
-    base_text = f"base {_yaml_scalar(base_values[name])}" if name in base_values else 'not in base'
+    base_text = (f"base {_yaml_scalar(rounded(base_values[name]))}" if name in base_values
+                 else 'not in base')
     if not searched:
-        return f'# {base_text}'
+        return base_text
     if name in SEARCH_SPACE_BY_NAME:
         spec = SEARCH_SPACE_BY_NAME[name]
-        return f'# searched [{spec.low:g}, {spec.high:g}]; {base_text}'
+        return f'searched [{spec.low:g}, {spec.high:g}]; {base_text}'
     if name in FIXED_CPG and node == CPG:
-        return f'# fixed by gait_search; {base_text}'
+        return f'fixed by gait_search; {base_text}'
     derived = {'tau_membrane': 'from cpg_frequency_hz (probe)',
                'tau_adaptation': 'adaptation_time_ratio * tau_membrane',
                'output_gain_hip': 'from hip_amplitude_rad (probe)',
@@ -58,14 +89,15 @@ def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
                   for prefix in PD_JOINTS},
                **{f'{prefix}_kd': f'2 zeta I w, zeta = {prefix}_damping_ratio'
                   for prefix in PD_JOINTS}}
-    return f'# derived: {derived.get(name, "searched")}; {base_text}'
+    return f'derived: {derived.get(name, "searched")}; {base_text}'
 
 
-def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, float],
-                header: Sequence[str]) -> str:
-    """The preset file: `base` with the overrides of `values`, commented, as YAML text."""
-    overrides = preset_overrides(values)
-    preset = apply_overrides(base, overrides)
+def format_preset(preset: Mapping[str, Mapping[str, Any]],
+                  notes: Mapping[str, Mapping[str, str]], header: Sequence[str]) -> str:
+    """A preset as YAML text: `header` as comment lines (wrapped at 96 columns), then per node
+    one `name: value` line per parameter, the value rounded (see `rounded`), commented with its
+    unit in brackets and `notes[node][name]` (where it comes from). Raises AssertionError if the
+    text does not read back as the rounded preset."""
     lines = []
     for line in header:
         indent = ' ' * (len(line) - len(line.lstrip(' ')))
@@ -75,24 +107,48 @@ def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, floa
     lines.append('')
     for node, section in preset.items():
         lines += [f'{node}:', '  ros__parameters:']
-        base_values = base.get(node, {})
         for name, value in section.items():
-            entry = f'    {name}: {_yaml_scalar(value)}'
-            lines.append(f'{entry:<44} {_origin_comment(node, name, base_values, overrides)}')
+            entry = f'    {name}: {_yaml_scalar(rounded(value))}'
+            unit = parameter_unit(node, name)
+            note = ' '.join(part for part in (f'[{unit}]' if unit else '',
+                                              notes.get(node, {}).get(name, '')) if part)
+            lines.append(f'{entry:<40} # {note}' if note else entry)
         lines.append('')
     text = '\n'.join(lines)
     reread = {node: section['ros__parameters'] for node, section in yaml.safe_load(text).items()}
-    if reread != preset:
+    if reread != {node: {name: rounded(value) for name, value in section.items()}
+                  for node, section in preset.items()}:
         raise AssertionError('preset YAML does not read back as written')  # a writer bug
     return text
 
 
+def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, float],
+                header: Sequence[str]) -> str:
+    """The preset file of search point `values`: `base` with the point's overrides, each line
+    saying where its value comes from (format_preset)."""
+    overrides = preset_overrides(values)
+    preset = apply_overrides(base, overrides)
+    notes = {node: {name: _origin_comment(node, name, base.get(node, {}), overrides)
+                    for name in section} for node, section in preset.items()}
+    return format_preset(preset, notes, header)
+
+
+def history_path(path: str | Path) -> Path:
+    """The history file that goes with preset `path` (HISTORY_SUFFIX)."""
+    path = Path(path)
+    return path.with_name(path.stem + HISTORY_SUFFIX)
+
+
 def write_preset(path: str | Path, base: Mapping[str, Mapping[str, Any]],
-                 values: Mapping[str, float], header: Sequence[str]) -> Path:
-    """Write the preset file (see preset_text); creates the directory."""
+                 values: Mapping[str, float], header: Sequence[str],
+                 history: Sequence[str] = ()) -> Path:
+    """Write the preset file (see preset_text), and `history` (text lines) into
+    history_path(path) when given; creates the directory."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(preset_text(base, values, header), encoding='utf-8')
+    if history:
+        history_path(path).write_text('\n'.join(history) + '\n', encoding='utf-8')
     return path
 
 
