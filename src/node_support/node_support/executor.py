@@ -3,9 +3,10 @@
 rclpy's EventsExecutor (``rclpy.experimental``), one instance reused for the whole run, unless
 the environment variable NODE_SUPPORT_EXECUTOR=single selects rclpy's SingleThreadedExecutor
 (``events``, the default, or unset: EventsExecutor; anything else is refused like a bad
-start-up parameter, exit 2). The EventsExecutor dispatches from C++ and costs less than half
-the CPU per message: the SingleThreadedExecutor rebuilds its wait set in Python for every
-callback (`bench/perf.py`; docs/performance.md). In realtime mode that is latency: the
+start-up parameter, exit 2). A node's ``main`` can fix its executor (``executor_kind``): the
+recorder always spins on the EventsExecutor. The EventsExecutor dispatches from C++ and costs
+less than half the CPU per message: the SingleThreadedExecutor rebuilds its wait set in Python
+for every callback (`bench/perf.py`; docs/performance.md). In realtime mode that is latency: the
 command answering a state arrives about twice as late with the SingleThreadedExecutor
 (docs/robot_timing.md).
 
