@@ -56,13 +56,19 @@ def test_a_hard_push_knocks_the_standing_robot_over():
     assert not calm['fell'] and pushed['fell']
 
 
-def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
-    """The default preset down 1 m of the 10 deg V (thesis 5.8) and up the other side.
-
-    30 s reach the bottom at about 22 s (0.045 m/s downhill) and leave 8 s of upslope, which
-    is about the least that gives the up segment a few strides; 2.6 s of wall time."""
+@pytest.fixture(scope='module')
+def lockstep_v():
+    """The preset lockstep down 1 m of the 10 deg V (thesis 5.8) and up the other side, 60 s
+    in the lockstep it was found for: it crosses (down 2.11 Hz at 0.055 m/s for 18 s, up
+    1.81 Hz at 0.025 m/s: docs/walking.md). The default crosses this V in only some runs (a
+    walk is chaotic: bench/walking_envelope.py counts them), so it cannot serve here. About 10 s
+    of wall time, shared by the two tests below."""
     terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
-    result = ClosedLoop(load_preset('default'), terrain).run(30.0, record=True)
+    return terrain, ClosedLoop(load_preset('lockstep'), terrain).run(60.0, record=True)
+
+
+def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them(lockstep_v):
+    terrain, result = lockstep_v
     assert not result['fell']
     turn = SLOPE_START_M + terrain.transition_m          # the bottom of the V
     trunk_x = result['trace']['trunk'][:, 0]
@@ -72,10 +78,9 @@ def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
     down, up = result['segments']
     assert (down['name'], up['name']) == ('down', 'up')
     for segment in (down, up):
-        # data on either slope: seconds of it, walking forward at more than 0.02 m/s
-        # (measured 0.045 down, 0.093 up; a gait stepping in place at the foot of the
-        # upslope, as those before main7 did, gives ~0), the CPG running in the band of
-        # test_default_walks.py
+        # data on either slope: seconds of it, walking forward at more than 0.02 m/s (a gait
+        # stepping in place at the foot of the upslope, as those before main7 did, gives ~0),
+        # the CPG running in the band of test_default_walks.py
         assert segment['duration_s'] > 5.0, segment
         assert segment['mean_speed_mps'] > 0.02, segment
         assert 1.5 < segment['cpg_frequency_hz'] < 3.0, segment
@@ -86,11 +91,10 @@ def test_slope_down_up_reports_both_slopes_of_a_run_that_walks_them():
         assert segment['duration_s'] == pytest.approx(t[inside][-1] - t[inside][0])
 
 
-def test_the_lockstep_presets_cpg_slows_on_the_upslope():
-    """Thesis Fig. 5.18 with the preset that reproduces it (README: 2.07 Hz down, 1.94 Hz up),
-    in the lockstep it was found for. The default does not (1.96 down, 2.24 up: README)."""
-    terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
-    result = ClosedLoop(load_preset('lockstep'), terrain).run(30.0)
+def test_the_lockstep_presets_cpg_slows_on_the_upslope(lockstep_v):
+    """Thesis Fig. 5.18 with the preset that reproduces it on this V, in the lockstep it was
+    found for. The default does not (about 1.95 Hz down, 2.2-2.3 Hz up: docs/walking.md)."""
+    _, result = lockstep_v
     assert not result['fell']
     down, up = result['segments']
     assert up['duration_s'] > 5.0 and up['mean_speed_mps'] > 0.02, up
