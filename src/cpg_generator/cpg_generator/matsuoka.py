@@ -33,6 +33,7 @@ from .conditions import (
     warn_if_failed,
 )
 from .exports import ReadOnlyExports
+from .frequency_tracker import FrequencyTracker
 from .integration import Rk4, float_rk4
 from .params import (
     ADAPTATION_FROM_MEMBRANE,
@@ -58,12 +59,6 @@ DIVERGENCE_LIMIT = 1.0e6
 #: state means nothing, and an unbounded dt is unbounded work (1e7 s would be 5e9 RK4
 #: substeps). cpg_node does not integrate over such a gap (see its docstring).
 MAX_STEP_DT = 1.0
-
-#: Hysteresis of the online up-crossing detector of the hip output (rad).
-_CROSSING_HYSTERESIS = 1.0e-3
-
-#: Time constant of the running mean the online frequency estimate crosses (s).
-FREQUENCY_MEAN_TIME_CONSTANT = 1.0
 
 
 class CpgDivergedError(RuntimeError):
@@ -452,6 +447,7 @@ class MatsuokaCpg:
                 f'w12 = w21 = w_extensor_flexor = {params.w_extensor_flexor:g})',
                 'The coupled network may still settle or oscillate: simulate it '
                 '(cpg_generator.analysis.run_isolated)', stacklevel=3)
+        self._frequency_tracker = FrequencyTracker()
         self.reset()
 
     # -- parameters -------------------------------------------------------------------------
@@ -499,7 +495,7 @@ class MatsuokaCpg:
         self._diverged = False
         self.time = 0.0
         self._update_outputs()
-        reset_frequency_tracker(self, self._hip_output)
+        self._frequency_tracker.reset(self._hip_output)
 
     def _update_outputs(self) -> None:
         s = self._state
@@ -564,8 +560,9 @@ class MatsuokaCpg:
 
     @property
     def frequency_hz(self) -> float:
-        """Online oscillation frequency estimate from the left hip output (Hz), 0.0 if none."""
-        return self._frequency
+        """Online oscillation frequency estimate from the left hip output (Hz), 0.0 if none
+        (FrequencyTracker)."""
+        return self._frequency_tracker.frequency_hz
 
     @property
     def diverged(self) -> bool:
@@ -643,39 +640,8 @@ class MatsuokaCpg:
         self._state = s
         self.time += dt
         self._update_outputs()
-        track_frequency(self, dt, self._hip_output)
+        self._frequency_tracker.update(self.time, dt, self._hip_output)
         return self._targets_view
-
-
-def track_frequency(cpg, dt: float, hip: float) -> None:
-    """Online rhythm estimate shared by both CPGs: up-crossings of the hip signal through
-    its running mean (first-order low-pass, FREQUENCY_MEAN_TIME_CONSTANT), so a rhythm
-    around a bias counts too. Sets ``cpg._frequency``; 0.0 when no crossing came for two
-    periods."""
-    alpha = dt / (FREQUENCY_MEAN_TIME_CONSTANT + dt)
-    cpg._hip_mean += alpha * (hip - cpg._hip_mean)
-    centred = hip - cpg._hip_mean
-    previous = cpg._previous_centred
-    cpg._previous_centred = centred
-    if centred < -_CROSSING_HYSTERESIS:
-        cpg._crossing_armed = True
-    elif cpg._crossing_armed and centred >= 0.0 > previous:
-        crossing = cpg.time - dt * centred / (centred - previous)
-        if cpg._last_crossing is not None:
-            cpg._frequency = 1.0 / (crossing - cpg._last_crossing)
-        cpg._last_crossing = crossing
-        cpg._crossing_armed = False
-    if cpg._frequency > 0.0 and (cpg.time - cpg._last_crossing) * cpg._frequency > 2.0:
-        cpg._frequency = 0.0  # rhythm lost
-
-
-def reset_frequency_tracker(cpg, hip: float) -> None:
-    """Start the online estimate afresh at hip signal value ``hip``."""
-    cpg._hip_mean = hip
-    cpg._previous_centred = 0.0
-    cpg._crossing_armed = False
-    cpg._last_crossing = None
-    cpg._frequency = 0.0
 
 
 def check_runtime_change(model: str, name: str, value) -> None:

@@ -15,6 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from .exports import ReadOnlyExports
+from .frequency_tracker import FrequencyTracker
 from .integration import Rk4, float_rk4
 from .matsuoka import (
     DIVERGENCE_LIMIT,
@@ -22,8 +23,6 @@ from .matsuoka import (
     MAX_STEP_DT,
     _raise_non_finite,
     check_runtime_change,
-    reset_frequency_tracker,
-    track_frequency,
 )
 from .params import CPG_JOINT_NAMES, MODEL_VAN_DER_POL, VanDerPolCpgParams
 
@@ -159,6 +158,7 @@ class VanDerPolCpg:
         self.conditions: dict = {}  # no analytic oscillation conditions in the thesis
         self.warning_message = None
         self._load_coefficients()
+        self._frequency_tracker = FrequencyTracker()
         self.reset()
 
     @property
@@ -202,7 +202,7 @@ class VanDerPolCpg:
         self._diverged = False
         self.time = 0.0
         self._update_outputs()
-        reset_frequency_tracker(self, self._state[0])
+        self._frequency_tracker.reset(self._state[0])
 
     def _mapped(self) -> list[float]:
         s = self._state
@@ -275,8 +275,8 @@ class VanDerPolCpg:
 
     @property
     def frequency_hz(self) -> float:
-        """Online frequency estimate from x_1 (Hz), 0.0 until known."""
-        return self._frequency
+        """Online frequency estimate from x_1 (Hz), 0.0 until known (FrequencyTracker)."""
+        return self._frequency_tracker.frequency_hz
 
     @property
     def diverged(self) -> bool:
@@ -337,7 +337,7 @@ class VanDerPolCpg:
         self._state = s
         self.time += dt
         self._update_outputs()
-        track_frequency(self, dt, s[0])
+        self._frequency_tracker.update(self.time, dt, s[0])
         return self._targets_view
 
 def _make_rk4(p: VanDerPolCpgParams):
