@@ -13,7 +13,7 @@ matplotlib.use('Agg')  # files only; never open a window
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .matsuoka import MatsuokaNeuron, two_neuron_oscillator  # noqa: E402
+from .matsuoka_networks import MatsuokaNeuron, two_neuron_oscillator  # noqa: E402
 from .params import CPG_JOINT_NAMES  # noqa: E402
 from .van_der_pol import VanDerPolOscillator  # noqa: E402
 

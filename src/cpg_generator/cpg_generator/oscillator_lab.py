@@ -66,12 +66,8 @@ from node_support.cli import ArgumentParser
 from . import analysis
 from .conditions import matsuoka_2011_frequency_hz
 from .factory import split_model_params
-from .matsuoka import (
-    MatsuokaCpg,
-    MatsuokaNeuron,
-    four_neuron_network,
-    two_neuron_oscillator,
-)
+from .matsuoka import MatsuokaCpg
+from .matsuoka_networks import MatsuokaNeuron, four_neuron_network, two_neuron_oscillator
 from .params import CPG_JOINT_NAMES, MODEL_MATSUOKA, MODEL_VAN_DER_POL, load_preset
 from .van_der_pol import VanDerPolCpg, VanDerPolOscillator
 

@@ -7,7 +7,7 @@ import pytest
 
 from cpg_generator.analysis import amplitude, frequency_hz, phase_lag_deg, summarize
 from cpg_generator.conditions import OscillationConditionWarning, matsuoka_2011_frequency_hz
-from cpg_generator.matsuoka import (
+from cpg_generator.matsuoka_networks import (
     MatsuokaNetwork,
     MatsuokaNeuron,
     four_neuron_network,
