@@ -4,7 +4,8 @@
   the three loop nodes composed in one process (--composed);
 - two sync runs are identical;
 - the bag holds exactly one message per tick on every topic; the report's summary agrees
-  with gait_eval's;
+  with gait_eval's; it opens with the `mcap` library and mcap-ros2-support (not rosbags,
+  which wrote it), as Foxglove and other MCAP tools read it;
 - SIGINT mid-run leaves a finalised bag and none of the walk's processes;
 - each node starts alone through scripts/run and appears on the graph.
 """
@@ -161,6 +162,35 @@ def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run
     for key in ('sim_time_s', 'distance_m', 'mean_speed_mps', 'step_frequency_hz',
                 'cpg_frequency_hz'):
         assert report[key] == pytest.approx(harness[key], abs=1e-6), key
+
+
+def test_the_bag_opens_with_the_mcap_library_every_message_decodes(graph_run):
+    """Every channel has a ros2msg schema, every message decodes with mcap-ros2-support, and
+    the counts per topic are metadata.yaml's."""
+    import yaml
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    out, _ = graph_run
+    files = sorted((out / 'bag').glob('*.mcap'))
+    assert files, f'no .mcap file in {out / "bag"}'
+    counts = {}
+    for path in files:
+        with open(path, 'rb') as stream:
+            reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+            summary = reader.get_summary()
+            for channel in summary.channels.values():
+                schema = summary.schemas[channel.schema_id]
+                assert channel.message_encoding == 'cdr', channel
+                assert schema.encoding == 'ros2msg' and schema.data, (channel.topic, schema)
+            for _, channel, _, decoded in reader.iter_decoded_messages():
+                assert decoded is not None, channel.topic
+                counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    info = yaml.safe_load((out / 'bag' / 'metadata.yaml').read_text())
+    expected = {entry['topic_metadata']['name']: entry['message_count']
+                for entry in info['rosbag2_bagfile_information']['topics_with_message_count']}
+    assert counts == expected
+    assert set(counts) == set(GRAPH_TOPICS)
 
 
 def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):
