@@ -25,7 +25,7 @@ from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rol
 from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, apply_overrides,
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
                                           preset_overrides, search_point_from_preset)
-from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start
+from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, study_runs
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -301,7 +301,7 @@ def test_a_signal_stops_the_search_and_records_the_run(tmp_path, signum, jobs, i
         process.kill()
         process.wait()
     study = optuna.load_study(study_name='sig', storage=storage)
-    runs = study.user_attrs['runs']
+    runs = study_runs(study)
     assert len(runs) == 1 and runs[0]['note'] == \
         f'interrupted ({signal.Signals(signum).name}' + \
         (', Ctrl-C)' if signum == signal.SIGINT else ')')

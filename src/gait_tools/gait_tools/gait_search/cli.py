@@ -21,8 +21,9 @@ from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
 from gait_tools.gait_search.space import (CPG, SEARCH_SPACE_BY_NAME, SEARCH_SPACE_VERSION,
                                           search_point_from_preset)
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
-                                          make_sampler, make_storage, record_run, run_worker,
-                                          split_trials, warm_start_points)
+                                          make_sampler, make_storage, record_run, run_tag,
+                                          run_worker, split_trials, study_runs,
+                                          warm_start_points)
 
 
 DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
@@ -211,6 +212,7 @@ def main(argv=None) -> int:
         print(f'gait_search: warm start: the point of preset {args.warm_start_preset!r} queued',
               file=sys.stderr)
     started = time.time()
+    run = run_tag(started)
     interrupted = False
     if args.trials > 0:
         print(f'gait_search: study {args.study!r} in {args.storage}: {done_before} trials so far;'
@@ -220,7 +222,7 @@ def main(argv=None) -> int:
         jobs = [WorkerJob(k, args.storage, args.study, args.sampler, args.seed,
                           args.startup_trials, n, args.timeout, base, tuple(scenarios),
                           args.duration, started, args.quiet, fixed,
-                          cmaes_start(queued[0], fixed) if queued else None)
+                          cmaes_start(queued[0], fixed) if queued else None, run)
                 for k, n in enumerate(split_trials(args.trials, args.jobs)) if n > 0]
         stop = StopSignals()
         try:
@@ -239,15 +241,18 @@ def main(argv=None) -> int:
     study = optuna.load_study(study_name=args.study, storage=make_storage(args.storage))
     command = 'gait_search ' + ' '.join(shlex.quote(a) for a in
                                         (sys.argv[1:] if argv is None else argv))
-    new_trials = len(study.trials) - done_before
+    # this invocation's trials only: other processes may work on the same study meanwhile
+    new_trials = sum(t.user_attrs.get('run') == run for t in study.trials)
     if new_trials > 0:
-        record_run(study, {'command': command, 'seed': args.seed, 'jobs': args.jobs,
-                           'sampler': args.sampler, 'trials': new_trials,
-                           'wall_s': round(elapsed, 1), 'finished': _now(),
-                           'warm_start': args.warm_start if done_before == 0 else None,
-                           'warm_start_preset': (args.warm_start_preset if done_before == 0
-                                                 else None),
-                           **({'note': f'interrupted ({stop.name})'} if interrupted else {})})
+        record_run(study, run, {'command': command, 'seed': args.seed, 'jobs': args.jobs,
+                                'sampler': args.sampler, 'trials': new_trials,
+                                'started': started, 'wall_s': round(elapsed, 1),
+                                'finished': _now(),
+                                'warm_start': args.warm_start if done_before == 0 else None,
+                                'warm_start_preset': (args.warm_start_preset
+                                                      if done_before == 0 else None),
+                                **({'note': f'interrupted ({stop.name})'}
+                                   if interrupted else {})})
     if interrupted:
         return 128 + stop.signum
     complete = [t for t in study.trials if t.value is not None]
@@ -274,7 +279,7 @@ def main(argv=None) -> int:
     print('\n'.join(summary))
     if args.out:
         name = Path(args.out).name
-        runs = study.user_attrs.get('runs', [])
+        runs = study_runs(study)
         seeds = ', '.join(str(s) for s in sorted({run['seed'] for run in runs}))
         header = [
             f'{name}: found by gait_search, {which} {best.number} of study {args.study!r} '

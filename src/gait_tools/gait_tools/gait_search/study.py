@@ -3,8 +3,10 @@ starts, stop signals and the provenance of a study's runs."""
 from __future__ import annotations
 
 import dataclasses
+import os
 import math
 import signal
+import socket
 import sys
 import time
 import warnings
@@ -36,13 +38,17 @@ class Objective:
     """Picklable optuna objective: base preset + a search point, scored by evaluate_preset."""
 
     def __init__(self, base: Mapping[str, Mapping[str, Any]], scenario_names: Sequence[str],
-                 duration_s: float, fixed: Mapping[str, float] | None = None):
+                 duration_s: float, fixed: Mapping[str, float] | None = None,
+                 run: str | None = None):
         self.base = base
+        self.run = run   # the invocation's tag on each of its trials (see run_tag)
         self.fixed = dict(fixed or {})
         self.scenarios = [SCENARIOS[name].with_duration(duration_s) for name in scenario_names]
         self.duration_s = duration_s
 
     def __call__(self, trial) -> float:
+        if self.run:
+            trial.set_user_attr('run', self.run)
         values = suggest(trial, self.fixed)
         try:
             cpg, probe = cpg_from_search_point(values)
@@ -57,9 +63,27 @@ class Objective:
         return result['score']
 
 
+STORAGE_ATTEMPTS = 5
+"""How often make_storage tries to open a storage whose tables another process is creating."""
+
+
 def make_storage(url: str):
     """An optuna RDBStorage for `url`; SQLite gets WAL journaling, a long lock timeout and its
-    directory made."""
+    directory made. Workers started at once on a new database (several machines on one
+    PostgreSQL) race to create optuna's tables: the loser's error is retried, up to
+    STORAGE_ATTEMPTS times, 0.5 s apart; a storage that cannot be opened raises ValueError."""
+    import sqlalchemy.exc
+    for attempt in range(STORAGE_ATTEMPTS):
+        try:
+            return _open_storage(url)
+        except sqlalchemy.exc.SQLAlchemyError as exc:
+            if attempt == STORAGE_ATTEMPTS - 1:
+                raise ValueError(f'--storage {url}: {type(exc).__name__}: '
+                                 f'{str(exc).splitlines()[0]}') from exc
+            time.sleep(0.5)
+
+
+def _open_storage(url: str):
     import optuna
     engine_kwargs = None
     if url.startswith('sqlite:///'):
@@ -160,6 +184,14 @@ class WorkerJob:
     quiet: bool
     fixed: dict
     x0: dict | None = None  # where CMA-ES starts (the warm-start point's searched values)
+    run: str | None = None  # the invocation's tag on each of its trials (run_tag)
+
+
+def run_tag(started: float) -> str:
+    """A tag naming one gait_search invocation (host, process, start time): its trials carry
+    it, so a run on a study that other processes or machines work on at the same time counts
+    only its own trials."""
+    return f'{socket.gethostname()}:{os.getpid()}:{started:.3f}'
 
 
 def _progress_callback(job: WorkerJob):
@@ -197,7 +229,7 @@ def run_worker(job: WorkerJob) -> int:
             return 0
     if job.trials <= 0:
         return 0
-    study.optimize(Objective(job.base, job.scenarios, job.duration_s, job.fixed),
+    study.optimize(Objective(job.base, job.scenarios, job.duration_s, job.fixed, job.run),
                    n_trials=job.trials,
                    timeout=timeout, callbacks=[_progress_callback(job)])
     return 0
@@ -254,9 +286,24 @@ def split_trials(total: int, jobs: int) -> list[int]:
     return [total // jobs + (1 if k < total % jobs else 0) for k in range(jobs)]
 
 
-def record_run(study, run: Mapping[str, Any]) -> None:
-    """Append one search invocation to the study's 'runs' user attribute (provenance)."""
-    study.set_user_attr('runs', list(study.user_attrs.get('runs', [])) + [dict(run)])
+RUN_ATTR_PREFIX = 'run:'
+"""Each invocation's record is the study user attribute RUN_ATTR_PREFIX + its run_tag: one key
+per run, so runs that finish at the same time on one study (other processes, other machines)
+cannot overwrite each other's (a shared list would be read, extended and written back by
+each)."""
+
+
+def record_run(study, tag: str, run: Mapping[str, Any]) -> None:
+    """Record one search invocation (provenance) under its own key (RUN_ATTR_PREFIX + tag)."""
+    study.set_user_attr(RUN_ATTR_PREFIX + tag, dict(run))
+
+
+def study_runs(study) -> list[dict[str, Any]]:
+    """The recorded invocations of a study, oldest first: those of a study made before runs had
+    their own keys (its 'runs' list), then the others by their start time."""
+    attrs = study.user_attrs
+    tagged = [value for key, value in attrs.items() if key.startswith(RUN_ATTR_PREFIX)]
+    return list(attrs.get('runs', [])) + sorted(tagged, key=lambda run: run.get('started', 0.0))
 
 
 def describe_runs(storage, study_name: str, depth: int = 0) -> list[str]:
@@ -266,7 +313,7 @@ def describe_runs(storage, study_name: str, depth: int = 0) -> list[str]:
         study = optuna.load_study(study_name=study_name, storage=storage)
     except KeyError:
         return [f'  study {study_name!r}: not in this storage']
-    runs = study.user_attrs.get('runs', [])
+    runs = study_runs(study)
     lines = []
     for run in runs:
         if run.get('warm_start') and depth < 5:
