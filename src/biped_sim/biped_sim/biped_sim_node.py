@@ -55,6 +55,7 @@ import math
 import sys
 import time
 
+import mujoco
 import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
@@ -532,14 +533,12 @@ class BipedSimNode(Node):
 
 
 def _to_body(quat_xyzw: np.ndarray, vector: np.ndarray) -> list[float]:
-    """`vector` (world frame) expressed in the frame of orientation `quat_xyzw`."""
+    """`vector` (world frame) expressed in the frame of orientation `quat_xyzw` (ROS order):
+    rotated by the conjugate quaternion (MuJoCo's w, x, y, z order)."""
     x, y, z, w = quat_xyzw.tolist()
-    vx, vy, vz = vector.tolist()
-    # v_body = R^T v: rotate by the conjugate quaternion.
-    x, y, z = -x, -y, -z
-    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)
-    return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
-            vz + w * tz + (x * ty - y * tx)]
+    body = np.empty(3)
+    mujoco.mju_rotVecQuat(body, np.asarray(vector, dtype=float), np.array([w, -x, -y, -z]))
+    return body.tolist()
 
 
 def main(args=None) -> int:
