@@ -268,6 +268,12 @@ HEADER = ('| run | result | distance [m] | speed [m/s] | stride_cv | CPG [Hz] | 
           '|---|---|---|---|---|---|---|')
 
 
+def _v_section(title: str, rows: list[dict]) -> list[str]:
+    """A table of slope_down_up runs, then each run's rhythm and speed on both slopes."""
+    return ([f'## {title}', HEADER] + [_row(r) for r in rows] + ['']
+            + [f"- {r['case']['label']}: {_v_line(r)}" for r in rows] + [''])
+
+
 def report(results: list[dict]) -> str:
     """Markdown tables of the envelope."""
     by_group: dict[str, list[dict]] = {}
@@ -284,21 +290,14 @@ def report(results: list[dict]) -> str:
                 f"{'met' if ok else 'NOT met'}", '']
     sdu = by_group.get('slope_down_up', [])
     if sdu:
-        out += ['## slope_down_up (10 deg down, then 10 deg up)', HEADER]
-        out += [_row(r) for r in sdu]
-        out.append('')
-        out += [f"- {r['case']['label']}: {_v_line(r)}" for r in sdu]
-        out.append('')
+        out += _v_section('slope_down_up (10 deg down, then 10 deg up)', sdu)
     noisy = by_group.get('v_noise', [])
     if noisy:
-        out += [f'## The same V with {V_NOISE_RAD:g} rad of IMU noise, seeds '
-                f"{', '.join(str(k) for k in V_NOISE_SEEDS)}: "
-                f"{sum(not r['fell'] for r in noisy)}/{len(noisy)} without a fall, "
-                f"{sum(_upslope_slower(r) for r in noisy)} with the upslope CPG slower", HEADER]
-        out += [_row(r) for r in noisy]
-        out.append('')
-        out += [f"- {r['case']['label']}: {_v_line(r)}" for r in noisy]
-        out.append('')
+        out += _v_section(f'The same V with {V_NOISE_RAD:g} rad of IMU noise, seeds '
+                          f"{', '.join(str(k) for k in V_NOISE_SEEDS)}: "
+                          f"{sum(not r['fell'] for r in noisy)}/{len(noisy)} without a fall, "
+                          f"{sum(_upslope_slower(r) for r in noisy)} with the upslope CPG "
+                          'slower', noisy)
     ablation = by_group.get('ablation', [])
     if ablation:
         out += [f"## What the V owes to the terms beyond the thesis (10 deg, 1 m down, "
