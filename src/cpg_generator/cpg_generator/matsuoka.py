@@ -38,6 +38,7 @@ from .params import (
     parameter_names,
     validate_parameter,
 )
+from .velocity_filter import VelocityFilter
 
 #: Initial membrane potential given to the left extensors and right flexors by ``reset()``:
 #: a small deterministic asymmetry, so the network leaves its symmetric equilibrium with the
@@ -172,6 +173,7 @@ class MatsuokaCpg:
         self._targets_view.flags.writeable = False
         self._export = ReadOnlyExports(4)
         self._feedback = [0.0, 0.0, 0.0, 0.0]
+        self._velocity_filter = VelocityFilter()
         self._load_coefficients()
         self.conditions = cpg_conditions(params)
         self.warning_message = None
@@ -213,6 +215,7 @@ class MatsuokaCpg:
         self._k_hd = p.feedback_hip_velocity_gain
         self._k_kp = p.feedback_knee_position_gain
         self._k_kd = p.feedback_knee_velocity_gain
+        self._velocity_filter.time_constant_s = p.feedback_velocity_time_constant
         self._hip0 = p.standing_hip_angle
         self._knee0 = p.standing_knee_angle
         self._max_step = p.integration_max_step
@@ -228,6 +231,7 @@ class MatsuokaCpg:
         # order: u_e (lh, lk, rh, rk), u_f (...), v_e (...), v_f (...)
         self._state = [a, a, 0.0, 0.0, 0.0, 0.0, a, a] + [0.0] * 8
         self._feedback[:] = (0.0, 0.0, 0.0, 0.0)
+        self._velocity_filter.reset()
         self._diverged = False
         self.time = 0.0
         self._update_outputs()
@@ -342,6 +346,7 @@ class MatsuokaCpg:
             raise CpgDivergedError('MatsuokaCpg diverged earlier; call reset()')
         if dt == 0.0:
             return self._targets_view
+        d0, d1, d2, d3 = self._velocity_filter.update(dt, d0, d1, d2, d3)
         feedback = self._feedback
         if stance_left:
             fe0 = self._k_hp * (a0 - self._hip0) + self._k_hd * d0

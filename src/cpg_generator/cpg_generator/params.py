@@ -118,6 +118,11 @@ _SPEC_LIST = (
     _f('feedback_knee_velocity_gain', 0.5, 's', -20.0, 20.0,
        'K_kd: knee angular velocity feedback gain, active in stance (eq. 5.9, Table 5.2).',
        True),
+    _f('feedback_velocity_time_constant', 0.0, 's', 0.0, 0.1,
+       'T: time constant of a first-order low-pass on the joint velocities of eq. 5.8-5.9 '
+       'before they enter the CPG; 0 feeds them unfiltered, as the thesis does. Beyond the '
+       'thesis: caps the high-frequency stiffness the velocity feedback adds to the joint PD, '
+       'which a command latency destabilises (cpg_generator.velocity_filter).', True),
     _f('standing_hip_angle', 0.0, 'rad', -math.pi / 2, math.pi / 2,
        'theta_h0: hip pitch of the upright standing posture, reference of eq. 5.8.', True),
     _f('standing_knee_angle', 0.0, 'rad', -math.pi / 2, math.pi / 2,
@@ -278,6 +283,7 @@ class MatsuokaCpgParams(_ParamsBase):
     feedback_hip_velocity_gain: float = _default('feedback_hip_velocity_gain')
     feedback_knee_position_gain: float = _default('feedback_knee_position_gain')
     feedback_knee_velocity_gain: float = _default('feedback_knee_velocity_gain')
+    feedback_velocity_time_constant: float = _default('feedback_velocity_time_constant')
     standing_hip_angle: float = _default('standing_hip_angle')
     standing_knee_angle: float = _default('standing_knee_angle')
     output_gain_hip: float = _default('output_gain_hip')
@@ -318,6 +324,7 @@ class VanDerPolCpgParams(_ParamsBase):
     feedback_hip_velocity_gain: float = _default('feedback_hip_velocity_gain')
     feedback_knee_position_gain: float = _default('feedback_knee_position_gain')
     feedback_knee_velocity_gain: float = _default('feedback_knee_velocity_gain')
+    feedback_velocity_time_constant: float = _default('feedback_velocity_time_constant')
     standing_hip_angle: float = _default('standing_hip_angle')
     standing_knee_angle: float = _default('standing_knee_angle')
     output_gain_hip: float = _default('output_gain_hip')

@@ -25,6 +25,7 @@ from .matsuoka import (
     check_runtime_change,
 )
 from .params import CPG_JOINT_NAMES, MODEL_VAN_DER_POL, VanDerPolCpgParams
+from .velocity_filter import VelocityFilter
 
 
 class VanDerPolOscillator:
@@ -157,6 +158,7 @@ class VanDerPolCpg:
         self._feedback = [0.0, 0.0, 0.0, 0.0]
         self.conditions: dict = {}  # no analytic oscillation conditions in the thesis
         self.warning_message = None
+        self._velocity_filter = VelocityFilter()
         self._load_coefficients()
         self._frequency_tracker = FrequencyTracker()
         self.reset()
@@ -188,6 +190,7 @@ class VanDerPolCpg:
         self._k_hd = p.feedback_hip_velocity_gain
         self._k_kp = p.feedback_knee_position_gain
         self._k_kd = p.feedback_knee_velocity_gain
+        self._velocity_filter.time_constant_s = p.feedback_velocity_time_constant
         self._hip0 = p.standing_hip_angle
         self._knee0 = p.standing_knee_angle
         self._inv_scale = [1.0 / c for c in self._map_scale]
@@ -199,6 +202,7 @@ class VanDerPolCpg:
         and frequency estimate."""
         self._state = list(self.INITIAL_POSITIONS) + [0.0] * 4
         self._feedback[:] = (0.0, 0.0, 0.0, 0.0)
+        self._velocity_filter.reset()
         self._diverged = False
         self.time = 0.0
         self._update_outputs()
@@ -309,6 +313,7 @@ class VanDerPolCpg:
             raise CpgDivergedError('VanDerPolCpg diverged earlier; call reset()')
         if dt == 0.0:
             return self._targets_view
+        d0, d1, d2, d3 = self._velocity_filter.update(dt, d0, d1, d2, d3)
         fb = self._feedback
         if stance_left:
             fb[0] = self._k_hp * (a0 - self._hip0) + self._k_hd * d0

@@ -11,10 +11,11 @@ from collections.abc import Mapping
 from typing import Any
 
 from biped_sim.simulator import JOINT_NAMES, BipedSim
+from cpg_generator.params import PARAMETER_SPECS
 from cpg_generator.rhythm import extensor_flexor_bounds, matsuoka_for_rhythm, rhythm_of
 
 
-SEARCH_SPACE_VERSION = 12
+SEARCH_SPACE_VERSION = 13
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
@@ -22,7 +23,8 @@ gains allowed (with 5 ms of latency only low gains stand). v10: each joint PD se
 natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11: steadiness
 weighs as much as speed, and moving without counted steps is no walk (rollout_score). v12: on
 the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
-faster one or one that never reaches the upslope does not (slope_rhythm_term)."""
+faster one or one that never reaches the upslope does not (slope_rhythm_term). v13: the
+low-pass on the fed-back joint velocities searched (feedback_velocity_time_constant)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -101,6 +103,12 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('feedback_knee_position_gain', 0.0, 2.0, False, 'K_kp (eq. 5.9). Thesis 0.5.'),
     SearchParameter('feedback_knee_velocity_gain', 0.0, 0.3, False,
                     'K_kd [s] (eq. 5.9). Thesis 0.5.'),
+    SearchParameter('feedback_velocity_time_constant', 0.0, 0.04, False,
+                    'T [s]: low-pass on the fed-back joint velocities (cpg_generator'
+                    '.velocity_filter). 0 is the thesis; 0.04 s (a 4 Hz corner) still passes '
+                    'the ~2 Hz rhythm. Without it the velocity feedback stiffens the joint PD '
+                    'at every frequency and 5 ms of latency makes the knee ring at 25 Hz '
+                    '(measured on the v11 default). Added in search space v13.'),
     # --- local controllers, eq. 5.4-5.5, 5.10, 5.13-5.14 (Table 5.3). Each joint PD is
     # searched as the natural frequency and damping ratio it gives the joint's own inertia
     # I (a swing leg's, biped_sim's joint_inertias at the home pose): kp = I w^2,
@@ -154,7 +162,8 @@ adaptation is not bounded), u0 = 1 (see SEARCH_SPACE), the thesis' network (no k
 
 _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_hip',
                'output_offset_knee', 'feedback_hip_position_gain', 'feedback_hip_velocity_gain',
-               'feedback_knee_position_gain', 'feedback_knee_velocity_gain')
+               'feedback_knee_position_gain', 'feedback_knee_velocity_gain',
+               'feedback_velocity_time_constant')
 _CONTROLLER_DIRECT = ('ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
                       'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
                       'heading_gain')
@@ -259,7 +268,8 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     cpg, controller = preset.get(CPG, {}), preset.get(CONTROLLER, {})
     ratio = float(cpg['tau_adaptation']) / float(cpg['tau_membrane'])
     lo, hi = extensor_flexor_bounds(1.0, ratio, float(cpg['adaptation_gain']))
-    point = {name: float(cpg[name]) for name in _CPG_DIRECT}
+    # a key the preset lacks (a preset older than the parameter) has the CPG's default
+    point = {name: float(cpg.get(name, PARAMETER_SPECS[name].default)) for name in _CPG_DIRECT}
     point['adaptation_time_ratio'] = ratio
     point['w_extensor_flexor_fraction'] = (float(cpg['w_extensor_flexor']) - lo) / (hi - lo)
     network, _ = _network(point)
