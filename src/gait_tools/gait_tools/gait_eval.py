@@ -6,7 +6,7 @@
               [--control-period S] [--latency-ms MS] [--jitter-ms MS]
               [--target-lag-periods N] [--mass-scale X]
               [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M] [--friction MU]
-              [--imu-noise RAD] [--json]
+              [--imu-noise RAD] [--video FILE.mp4] [--json]
 
 The same cores as biped_sim_node, cpg_node and posture_controller_node, composed in one
 process (gait_tools.harness), at the nodes' control period; or with what a real robot adds:
@@ -23,11 +23,16 @@ tilted past fall_tilt_deg) ends the run, and the metrics say so.
 Exit status: 0; 2 for a bad option, value, flag combination, preset or preset file (one line
 `gait_eval: error: ...` naming the flag, the value and the allowed range, or the file and the
 problem; every number is checked, also one the terrain ignores); 130 on Ctrl-C.
+
+--video FILE.mp4 replays the run on its terrain with MuJoCo's offscreen renderer
+(gait_tools.video, as gait_report's walk.mp4); a line on stderr says what was written, or why
+no video could be made (no OpenGL backend: the run's result is printed all the same).
 """
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
@@ -44,6 +49,7 @@ from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
                                      JITTER_RANGE_S, LATENCY_RANGE_S, MASS_SCALE_RANGE,
                                      TARGET_LAG_RANGE_PERIODS,
                                      LoopTiming, ModelError)
+from gait_tools.video import Trajectory, write_video
 
 DEFAULT_PRESET = 'default'
 _MODEL = ModelError()
@@ -107,6 +113,8 @@ def build_parser() -> ArgumentParser:
     robot.add_argument('--imu-noise', type=number(*IMU_NOISE_RANGE_RAD, 'rad'), default=0.0,
                        metavar='RAD', help='Gaussian noise on the trunk pitch [rad] and pitch '
                        'rate [rad/s] the controller sees, seeded by --seed (0)')
+    parser.add_argument('--video', type=Path, default=None, metavar='FILE.mp4',
+                        help='write a video of the run (gait_tools.video)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
     return parser
 
@@ -162,8 +170,13 @@ def main(argv=None) -> int:
                   f"speed {p['speed_mps']:+6.3f} m/s  steps {p['steps']:4d}", end='',
                   file=sys.stderr, flush=True)
 
+    if args.video is not None and not args.video.parent.is_dir():
+        print(f'gait_eval: error: --video {args.video}: {args.video.parent} is not a folder',
+              file=sys.stderr)
+        return 2
     try:
-        result = loop.run(args.duration, push=push, progress=progress)
+        result = loop.run(args.duration, push=push, progress=progress,
+                          record=args.video is not None)
     except ValueError as exc:
         print(f'gait_eval: error: {exc}', file=sys.stderr)
         return 2
@@ -171,6 +184,13 @@ def main(argv=None) -> int:
         print('\ngait_eval: interrupted', file=sys.stderr)
         return 130
     result.update(loop.settings())
+    if args.video is not None:
+        trace = result.pop('trace')
+        result.pop('touchdowns')
+        clip = write_video(Trajectory(trace['time_ns'] / 1e9, trace['trunk'],
+                                      trace['trunk_orientation'], trace['positions']),
+                           terrain, args.video)
+        print(('' if args.json else '\n') + f'gait_eval: {clip.message}', file=sys.stderr)
     if args.json:
         print(json.dumps(result))
         return 0

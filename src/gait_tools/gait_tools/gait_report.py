@@ -1,17 +1,21 @@
 """gait_report: figures, summary.json and index.html of a recorded walk.
 
     gait_report BAG [--out DIR] [--terrain KIND] [--slope-deg D] [--transition-m X]
-                [--preset NAME] [--salvage]
+                [--roughness M] [--seed N] [--preset NAME] [--salvage] [--no-video]
 
 BAG is a rosbag2 of the walking graph (scripts/walk records one; so does `ros2 bag record`
 of the same topics on a robot running these nodes). summary.json has the keys and
 definitions of gait_eval's JSON (gait_tools.metrics): the series are truncated at the first
 fallen status, as gait_eval stops at a fall, and touchdowns are counted with the same
 biped_sim GaitMonitor from the recorded foot forces. The bag does not carry the terrain:
-the terrain options name the segments of slope_down_up and set the ground drawn under the
-stick diagram (an uneven ground is drawn flat: its height field is not recorded). The figures
-follow the thesis: neural activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip
-phase portraits (5.16), body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
+the terrain options (those of scripts/walk) name the segments of slope_down_up and set the
+ground drawn under the stick diagram and in the video. The figures follow the thesis: neural
+activity (Fig. 5.8), torques (5.10-5.12), joint angles (5.13-5.15), hip phase portraits (5.16),
+body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
+
+walk.mp4 replays the run (ground-truth trunk pose and joint angles) with MuJoCo's offscreen
+renderer (gait_tools.video) and is shown at the top of the page; --no-video skips it. Where
+no OpenGL backend works, the page and stderr say so in one line and the rest is written.
 
 --salvage reads a bag whose recording did not finish (an MCAP file without metadata.yaml, or
 with a truncated tail: a crashed recorder) as far as it can be read (gait_tools.bag).
@@ -37,15 +41,16 @@ import numpy as np  # noqa: E402
 
 from biped_sim.gait_monitor import GaitMonitor  # noqa: E402
 from biped_sim.model import JOINT_NAMES  # noqa: E402
-from biped_sim.terrain import (MAX_SLOPE_DEG, MAX_TRANSITION_M, MIN_TRANSITION_M,  # noqa: E402
-                               TERRAIN_KINDS, TerrainSpec)
+from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG,  # noqa: E402
+                               MAX_TRANSITION_M, MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
 from cpg_generator.params import CPG_JOINT_NAMES  # noqa: E402
-from node_support.cli import ArgumentParser, number  # noqa: E402
+from node_support.cli import ArgumentParser, integer, number  # noqa: E402
 
 from gait_tools import metrics  # noqa: E402
 from gait_tools.bag import BagReadError  # noqa: E402
 from gait_tools.harness import segment_boundaries  # noqa: E402
 from gait_tools.series import WalkSeries, read_walk  # noqa: E402
+from gait_tools.video import Trajectory, VideoResult, write_video  # noqa: E402
 
 
 def _unique_ticks(t: np.ndarray) -> np.ndarray:
@@ -265,19 +270,22 @@ FIGURES = [
 
 
 def write_report(bag: Path, out: Path, terrain: TerrainSpec, preset: str | None,
-                 salvage: bool = False) -> dict:
-    """Write the figures, summary.json and index.html into `out`; returns the summary.
+                 salvage: bool = False, video: bool = True) -> dict:
+    """Write the figures, summary.json, index.html and (with `video`) walk.mp4 into `out`;
+    returns the summary.
 
     Raises gait_tools.bag.BagReadError (a ValueError) for a bag that cannot be read,
     ValueError for one without the walking topics or joint states, OSError when `out` cannot
     be written.
     """
-    return write_series_report(read_walk(bag, salvage=salvage), bag, out, terrain, preset)
+    return write_series_report(read_walk(bag, salvage=salvage), bag, out, terrain, preset,
+                               video)[0]
 
 
 def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpec,
-                        preset: str | None) -> dict:
-    """write_report for a WalkSeries read already (`bag` is only named on the page)."""
+                        preset: str | None, video: bool = True) -> tuple[dict, VideoResult | None]:
+    """write_report for a WalkSeries read already (`bag` is only named on the page); returns
+    the summary and what became of the video (None without `video`)."""
     summary, a = summarize(s, terrain)
     out.mkdir(parents=True, exist_ok=True)
     t_end = float(a['t'][-1])
@@ -288,6 +296,10 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     fig_velocity(a, summary, out / 'body_velocity.png')
     fig_frequency(a, out / 'cpg_frequency.png')
     fig_sticks(a, terrain, out / 'stick_diagram.png')
+    clip = None
+    if video:
+        clip = write_video(Trajectory(a['t'], a['trunk_position'], a['trunk_orientation'],
+                                      a['position']), terrain, out / 'walk.mp4')
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     rows = ''.join(f'<tr><th>{html.escape(label)}</th><td>{html.escape(value)}</td></tr>'
                    for label, value in metrics.summary_rows(summary))
@@ -297,16 +309,24 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
                else f"walked {summary['distance_m']:.2f} m in {summary['sim_time_s']:.1f} s "
                'without falling')
     salvaged = ''.join(f'<p>Salvaged: {html.escape(note)}</p>' for note in s.salvage_notes)
+    if clip is None:
+        movie = ''
+    elif clip.path is None:
+        movie = f'<p>{html.escape(clip.message)}</p>'
+    else:
+        movie = ('<video src="walk.mp4" controls loop muted playsinline width="640"></video>'
+                 '<p class="note">Replayed from the recorded trunk pose and joint angles '
+                 '(gait_tools.video).</p>')
     (out / 'index.html').write_text(f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>Gait report</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}
-img{{max-width:100%}}th{{text-align:left;padding-right:1em}}</style></head>
+img{{max-width:100%}}th{{text-align:left;padding-right:1em}}.note{{color:#555}}</style></head>
 <body><h1>Gait report</h1>
 <p>Bag <code>{html.escape(str(bag))}</code>; preset {html.escape(preset or 'unknown')};
 {html.escape(terrain.describe())}. The robot {verdict}.</p>{salvaged}
-<table>{rows}</table>{figures}</body></html>
+{movie}<table>{rows}</table>{figures}</body></html>
 """)
-    return summary
+    return summary, clip
 
 
 def main(argv=None) -> int:
@@ -319,13 +339,21 @@ def main(argv=None) -> int:
                         default=0.0)
     parser.add_argument('--transition-m', type=number(MIN_TRANSITION_M, MAX_TRANSITION_M, 'm'),
                         default=1.0)
+    parser.add_argument('--roughness', type=number(0.0, MAX_ROUGHNESS_M, 'm'), default=0.003,
+                        help="'uneven': height amplitude [m] (default 0.003)")
+    parser.add_argument('--seed', type=integer(0, MAX_SEED), default=0,
+                        help="'uneven': height-field seed (default 0)")
     parser.add_argument('--preset', default=None, help='the preset the run used (for the page)')
+    parser.add_argument('--no-video', dest='video', action='store_false',
+                        help='write no walk.mp4')
     parser.add_argument('--salvage', action='store_true',
                         help='read what can be read of a truncated MCAP (a crashed recording)')
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     out = args.out or args.bag.parent / 'report'
     terrain = TerrainSpec(kind=args.terrain, slope_deg=args.slope_deg,
-                          transition_m=args.transition_m)
+                          transition_m=args.transition_m,
+                          roughness_m=args.roughness if args.terrain == 'uneven' else 0.0,
+                          seed=args.seed)
     try:
         s = read_walk(args.bag, salvage=args.salvage)
     except BagReadError as exc:
@@ -340,7 +368,8 @@ def main(argv=None) -> int:
     for note in s.salvage_notes:
         print(f'gait_report: salvaged: {note}', file=sys.stderr)
     try:
-        summary = write_series_report(s, args.bag, out, terrain, args.preset)
+        summary, clip = write_series_report(s, args.bag, out, terrain, args.preset,
+                                            args.video)
     except ValueError as exc:
         print(f'gait_report: error: {args.bag}: {exc}', file=sys.stderr)
         return 2
@@ -348,6 +377,8 @@ def main(argv=None) -> int:
         print(f'gait_report: cannot write {out}: {exc.strerror or exc}', file=sys.stderr)
         return 1
     print(json.dumps(summary))
+    if clip is not None:
+        print(f'gait_report: {clip.message}', file=sys.stderr)
     print(f'gait_report: wrote {out}/index.html', file=sys.stderr)
     return 0
 

@@ -215,8 +215,8 @@ class ClosedLoop:
 
         Returns the summary of gait_tools.metrics.summary; with `record`, also 'trace':
         per tick, time, joint positions/velocities/efforts (efforts: the torque that acted
-        in the period before), CPG targets, the controller's command, trunk position and
-        pitch.
+        in the period before), CPG targets, the controller's command, trunk position,
+        orientation (quaternion x y z w) and pitch.
         """
         if not (math.isfinite(duration_s) and 0 < duration_s <= MAX_DURATION_S):
             raise ValueError(f'duration={duration_s} s out of range (0, {MAX_DURATION_S:g}]')
@@ -324,6 +324,7 @@ class _Trace:
         self.targets = np.zeros((size, len(CPG_JOINT_NAMES)))
         self.commands = np.zeros((size, len(JOINT_NAMES)))
         self.trunk = np.zeros((size, 3))
+        self.trunk_orientation = np.zeros((size, 4))
         self.pitch = np.zeros(size)
 
     def store(self, n, t_ns, sim, targets, pitch, commands):
@@ -334,6 +335,7 @@ class _Trace:
         self.targets[n] = targets
         self.commands[n] = commands
         self.trunk[n] = sim.trunk_position
+        self.trunk_orientation[n] = sim.trunk_orientation
         self.pitch[n] = pitch
 
     def arrays(self, used: int) -> dict[str, np.ndarray]:

@@ -106,6 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--runs-dir', type=Path, default=Path('runs'), help=argparse.SUPPRESS)
     parser.add_argument('--no-report', dest='report', action='store_false',
                         help='record, but write no report')
+    parser.add_argument('--no-video', dest='video', action='store_false',
+                        help="no walk.mp4 in the report (rendering one costs about 1 s per "
+                        "second of walk)")
     parser.add_argument('--no-bag', dest='bag', action='store_false',
                         help='the three nodes alone: no recorder, so no bag and no report')
     parser.add_argument('--composed', action='store_true',

@@ -1,8 +1,10 @@
 """Bad options, values and files given to gait_eval, gait_report and bag_info (issue 20): one
 line on stderr naming the flag or file and the problem, exit status 2, no traceback; a
 truncated MCAP is salvaged; the report of a very short run is written whole."""
+import html
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -361,7 +363,9 @@ def test_stick_shades_are_valid_colours_for_any_number_of_frames():
 def test_the_report_of_a_short_run_is_written_whole(tmp_path, ticks, frames):
     series = short_series(ticks)
     assert len(stick_frames(series.joints_t, 2.5, 0.08)[0]) == frames
-    summary = write_series_report(series, Path('bag'), tmp_path, TerrainSpec(), 'default')
+    summary, clip = write_series_report(series, Path('bag'), tmp_path, TerrainSpec(), 'default',
+                                        video=False)
+    assert clip is None and not (tmp_path / 'walk.mp4').exists()
     assert summary['sim_time_s'] == pytest.approx((ticks - 1) * 0.001)
     assert json.loads((tmp_path / 'summary.json').read_text()) == summary
     page = (tmp_path / 'index.html').read_text()
@@ -372,8 +376,45 @@ def test_the_report_of_a_short_run_is_written_whole(tmp_path, ticks, frames):
         assert (tmp_path / name).stat().st_size > 0, name
 
 
+def referenced_files(page: str) -> list[str]:
+    return re.findall(r'(?:src|href)="([^"#:]+)"', page)
+
+
 def test_gait_report_of_a_quarter_second_bag_exits_0(tmp_path):
     bag = write_walk_bag(tmp_path / 'bag', 251)   # 4 stick frames
     proc = run('gait_tools.gait_report', bag)
     assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
-    assert (tmp_path / 'report' / 'stick_diagram.png').stat().st_size > 0
+    report = tmp_path / 'report'
+    assert (report / 'stick_diagram.png').stat().st_size > 0
+    page = (report / 'index.html').read_text()
+    # the page references only files that were written, the video among them when a backend
+    # rendered it (the line on stderr says which)
+    names = referenced_files(page)
+    assert set(name for name, _ in FIGURES) <= set(names)
+    for name in names:
+        assert (report / name).stat().st_size > 0, name
+    if 'gait_report: video:' in proc.stderr:
+        assert 'walk.mp4' in names
+    else:
+        assert 'gait_report: no video:' in proc.stderr, proc.stderr
+        assert 'no video:' in page and 'walk.mp4' not in names
+
+
+def test_a_report_without_an_opengl_backend_says_so_and_writes_the_rest(tmp_path, monkeypatch):
+    monkeypatch.setenv('MUJOCO_GL', 'disable')   # MuJoCo then has no GL context to render with
+    summary, clip = write_series_report(short_series(101), Path('bag'), tmp_path, TerrainSpec(),
+                                        'default')
+    assert clip.path is None and clip.message.startswith('no video: no OpenGL backend')
+    assert 'disable:' in clip.message   # the backend tried and its error
+    page = (tmp_path / 'index.html').read_text()
+    assert html.escape(clip.message) in page
+    assert not (tmp_path / 'walk.mp4').exists()
+    for name in referenced_files(page):
+        assert (tmp_path / name).stat().st_size > 0, name
+    assert json.loads((tmp_path / 'summary.json').read_text()) == summary
+
+
+def test_gait_eval_refuses_a_video_in_a_missing_folder(tmp_path):
+    proc = run('gait_tools.gait_eval', '--duration', '0.1', '--video',
+               tmp_path / 'missing' / 'walk.mp4')
+    assert_one_line(proc, 2, 'gait_eval: error: --video', 'is not a folder')
