@@ -7,13 +7,13 @@ import pathlib
 
 import mujoco
 
+from node_support.joints import JOINT_NAMES
+
 from biped_sim.ground_contact import (FOOT_BODIES, contact_site_names,
                                       contact_velocity_sensor_name)
 
-#: Joint names in the canonical order of every length-10 array (the joint-name contract of every
-#: topic and node).
-JOINT_NAMES = ('l_hip_roll', 'l_hip_pitch', 'l_knee', 'l_ankle_pitch', 'l_ankle_roll',
-               'r_hip_roll', 'r_hip_pitch', 'r_knee', 'r_ankle_pitch', 'r_ankle_roll')
+# JOINT_NAMES (re-exported) is the graph's joint-name contract; the MJCF's joints carry these
+# names in this order (BipedSim checks it on load).
 JOINT_COUNT = len(JOINT_NAMES)
 
 TRUNK_BODY = 'trunk'

@@ -27,9 +27,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from node_support.joints import CPG_JOINT_NAMES  # noqa: F401 (re-exported)
 
-#: Order of the four oscillators, their outputs and every length-4 CPG array.
-CPG_JOINT_NAMES = ('l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee')
+# CPG_JOINT_NAMES (re-exported): order of the four oscillators, their outputs and every
+# length-4 CPG array (the graph's joint-name contract, node_support.joints).
 
 #: Values of the ``model`` parameter.
 MODEL_MATSUOKA = 'matsuoka'

@@ -3,4 +3,5 @@
 - :mod:`node_support.parameters`: ROS 2 parameters declared from a pure core's spec table
   and validated by the core's own validator.
 - :mod:`node_support.sync`: pairing the inputs of one control tick by their stamps.
+- :mod:`node_support.joints`: the joint-name contract (pure Python, imported by the cores).
 """

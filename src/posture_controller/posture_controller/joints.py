@@ -1,8 +1,8 @@
 """Joint-name contract and the name -> index lookup used to read JointState messages.
 
-The names are duplicated from the workspace contract on purpose: the pure core must not
-import other packages. Every core array of length 10 is in ``JOINT_NAMES`` order; the CPG
-targets (length 4) are in ``CPG_JOINT_NAMES`` order.
+The names come from node_support.joints, the graph's one joint-name contract (pure Python, no
+rclpy). Every core array of length 10 is in ``JOINT_NAMES`` order; the CPG targets (length 4)
+are in ``CPG_JOINT_NAMES`` order.
 """
 
 from __future__ import annotations
@@ -11,14 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-JOINT_NAMES: tuple[str, ...] = (
-    'l_hip_roll', 'l_hip_pitch', 'l_knee', 'l_ankle_pitch', 'l_ankle_roll',
-    'r_hip_roll', 'r_hip_pitch', 'r_knee', 'r_ankle_pitch', 'r_ankle_roll',
-)
-"""Canonical order of the ten joints (left leg from hip to ankle, then right leg)."""
-
-CPG_JOINT_NAMES: tuple[str, ...] = ('l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee')
-"""Order of the four CPG targets (eq. 5.6-5.7: theta_hat = y_e - y_f)."""
+from node_support.joints import CPG_JOINT_NAMES, JOINT_NAMES  # noqa: F401 (re-exported)
 
 # Indices into JOINT_NAMES, so that the controller never searches names on the hot path.
 L_HIP_ROLL, L_HIP_PITCH, L_KNEE, L_ANKLE_PITCH, L_ANKLE_ROLL = range(5)

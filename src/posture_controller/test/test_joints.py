@@ -17,13 +17,6 @@ from posture_controller import (  # noqa: E402
 )
 
 
-def test_contract_names():
-    assert JOINT_NAMES == (
-        'l_hip_roll', 'l_hip_pitch', 'l_knee', 'l_ankle_pitch', 'l_ankle_roll',
-        'r_hip_roll', 'r_hip_pitch', 'r_knee', 'r_ankle_pitch', 'r_ankle_roll')
-    assert CPG_JOINT_NAMES == ('l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee')
-
-
 def test_shuffled_names_with_extras_reorder_to_contract_order():
     names = list(JOINT_NAMES) + ['head_pan', 'l_toe', 'gripper']
     random.Random(3).shuffle(names)
