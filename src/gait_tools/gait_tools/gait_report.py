@@ -121,32 +121,65 @@ def _legs(ax, t, data, joint, unit):
     ax.grid(alpha=0.3)
 
 
+#: The time series are drawn in windows a reader can see a 2 Hz rhythm in: the first
+#: START_WINDOW_S of the run (entrainment) and, for a run longer than START_WINDOW_S +
+#: LATE_WINDOW_S, its last LATE_WINDOW_S (the steady gait, or the fall).
+START_WINDOW_S, LATE_WINDOW_S = 3.0, 2.0
+
+
+def time_windows(t0: float, t_end: float) -> list[tuple[str, float, float]]:
+    """(title, start, end) of the windows the time series of a run from t0 to t_end show."""
+    windows = [(f'first {START_WINDOW_S:g} s', t0, min(t_end, t0 + START_WINDOW_S))]
+    if t_end - t0 > START_WINDOW_S + LATE_WINDOW_S:
+        windows.append((f'last {LATE_WINDOW_S:g} s', t_end - LATE_WINDOW_S, t_end))
+    return windows
+
+
+def _windowed_axes(rows: int, windows, height: float):
+    """A figure of `rows` panels per window (one column each), x limited to the window."""
+    fig, axes = plt.subplots(rows, len(windows), figsize=(5 * len(windows) + 1, height),
+                             sharey='row', squeeze=False)
+    for column, (title, lo, hi) in enumerate(windows):
+        for ax in axes[:, column]:
+            ax.set_xlim(lo, hi if hi > lo else lo + 1e-3)
+        axes[-1, column].set_xlabel(f'time [s] ({title})')
+    return fig, axes
+
+
+def _in(t, lo, hi):
+    return (t >= lo - 1e-12) & (t <= hi + 1e-12)
+
+
 def fig_joint_panels(a, field, unit, title, path):
-    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
-    for ax, (joint, name) in zip(axes, (('hip_pitch', 'hip'), ('knee', 'knee'),
-                                       ('ankle_pitch', 'ankle'))):
-        _legs(ax, a['t'], a[field], joint, unit)
-        ax.set_title(f'{name} {title}', fontsize=10)
-    axes[-1].set_xlabel('time [s]')
+    windows = time_windows(float(a['t'][0]), float(a['t'][-1]))
+    fig, axes = _windowed_axes(3, windows, 7)
+    for column, (_, lo, hi) in enumerate(windows):
+        keep = _in(a['t'], lo, hi)
+        for ax, (joint, name) in zip(axes[:, column], (('hip_pitch', 'hip'), ('knee', 'knee'),
+                                                       ('ankle_pitch', 'ankle'))):
+            _legs(ax, a['t'][keep], a[field][keep], joint, unit)
+            ax.set_title(f'{name} {title}', fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
 
 def fig_neural(s: WalkSeries, t_end, path):
-    fig, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
-    keep = s.cpg_t <= t_end + 1e-12
-    for i, ax in enumerate(axes):
-        if s.cpg_y_extensor.size:
-            ax.plot(s.cpg_t[keep], s.cpg_y_extensor[keep, i], label='extensor y_e', lw=1)
-            ax.plot(s.cpg_t[keep], s.cpg_y_flexor[keep, i], label='flexor y_f', lw=1)
-        tk = s.targets_t <= t_end + 1e-12
-        ax.plot(s.targets_t[tk], s.targets[tk, i], 'k', lw=1,
-                label='joint target, gain (y_e - y_f) + offset [rad]')
-        ax.set_title(f'oscillator {CPG_JOINT_NAMES[i]}', fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(loc='upper right', fontsize=7)
-    axes[-1].set_xlabel('time [s]')
+    t0 = float(s.targets_t.min()) if s.targets_t.size else 0.0
+    windows = time_windows(t0, t_end)
+    fig, axes = _windowed_axes(4, windows, 8)
+    for column, (_, lo, hi) in enumerate(windows):
+        keep = _in(s.cpg_t, lo, hi)
+        tk = _in(s.targets_t, lo, hi)
+        for i, ax in enumerate(axes[:, column]):
+            if s.cpg_y_extensor.size:
+                ax.plot(s.cpg_t[keep], s.cpg_y_extensor[keep, i], label='extensor y_e', lw=1)
+                ax.plot(s.cpg_t[keep], s.cpg_y_flexor[keep, i], label='flexor y_f', lw=1)
+            ax.plot(s.targets_t[tk], s.targets[tk, i], 'k', lw=1,
+                    label='joint target, gain (y_e - y_f) + offset [rad]')
+            ax.set_title(f'oscillator {CPG_JOINT_NAMES[i]}', fontsize=10)
+            ax.grid(alpha=0.3)
+            ax.legend(loc='upper right', fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

@@ -18,7 +18,7 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.params import CPG_JOINT_NAMES
 from gait_tools.bag import GRAPH_TOPICS, BagReadError, BagWriter, bag_summary, make_typestore
-from gait_tools.gait_report import FIGURES, stick_frames, write_series_report
+from gait_tools.gait_report import FIGURES, stick_frames, time_windows, write_series_report
 from gait_tools.harness import ClosedLoop, load_preset
 from gait_tools.series import TOPICS, WalkSeries, read_walk
 
@@ -346,6 +346,13 @@ def short_series(ticks, dt=0.001):
         trunk_position=trunk, trunk_orientation=quaternion, wrench_t=t,
         left_force_z=np.full(ticks, 13.0), right_force_z=np.full(ticks, 13.0), status_t=t,
         fallen=np.zeros(ticks, dtype=bool), fall_reason=[''] * ticks)
+
+
+def test_the_time_series_show_the_start_and_the_end_of_a_long_run():
+    assert time_windows(0.0, 30.0) == [('first 3 s', 0.0, 3.0), ('last 2 s', 28.0, 30.0)]
+    assert time_windows(0.0, 5.0) == [('first 3 s', 0.0, 3.0)]   # the two would overlap
+    assert time_windows(0.0, 1.2) == [('first 3 s', 0.0, 1.2)]
+    assert time_windows(2.0, 2.0) == [('first 3 s', 2.0, 2.0)]
 
 
 def test_stick_shades_are_valid_colours_for_any_number_of_frames():
