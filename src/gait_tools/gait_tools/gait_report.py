@@ -201,9 +201,28 @@ def fig_phase(a, path):
     plt.close(fig)
 
 
-def fig_velocity(a, summary, path, window_s=0.5):
+def segment_times(a, terrain: TerrainSpec) -> list[tuple[str, float]]:
+    """(name, time) at which the trunk entered each segment of a slope_down_up run it reached
+    after the start (the downhill's start, the V's bottom); empty for other terrains."""
+    times = []
+    for name, x0, _ in segment_boundaries(terrain) or []:
+        reached = np.flatnonzero(a['trunk_x'] >= x0)
+        if reached.size and reached[0] > 0:
+            times.append((name, float(a['t'][reached[0]])))
+    return times
+
+
+def _mark_segments(ax, marks):
+    for name, t in marks:
+        ax.axvline(t, color='grey', ls='--', lw=1)
+        ax.annotate(f' {name}hill from here', (t, 1.0), xycoords=('data', 'axes fraction'),
+                    va='top', fontsize=8, color='grey')
+
+
+def fig_velocity(a, summary, path, window_s=0.5, marks=()):
     t, x = a['t'], a['trunk_x']
     fig, ax = plt.subplots(figsize=(9, 3.5))
+    _mark_segments(ax, marks)
     if t.size > 2:
         dt = float(np.median(np.diff(t)))
         k = max(1, int(round(window_s / dt)))
@@ -219,9 +238,10 @@ def fig_velocity(a, summary, path, window_s=0.5):
     plt.close(fig)
 
 
-def fig_frequency(a, path):
+def fig_frequency(a, path, marks=()):
     t, h = a['t'], a['hip_target']
     fig, ax = plt.subplots(figsize=(9, 3.5))
+    _mark_segments(ax, marks)
     if h.size > 3 and np.ptp(h) > 0.02:
         mid = 0.5 * (np.percentile(h, 98) + np.percentile(h, 2))
         up = np.flatnonzero((h[:-1] < mid) & (h[1:] >= mid))
@@ -326,8 +346,9 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     fig_joint_panels(a, 'effort', 'torque [N m]', 'torque', out / 'torques.png')
     fig_joint_panels(a, 'position', 'angle [rad]', 'angle', out / 'joint_angles.png')
     fig_phase(a, out / 'hip_phase_portraits.png')
-    fig_velocity(a, summary, out / 'body_velocity.png')
-    fig_frequency(a, out / 'cpg_frequency.png')
+    marks = segment_times(a, terrain)
+    fig_velocity(a, summary, out / 'body_velocity.png', marks=marks)
+    fig_frequency(a, out / 'cpg_frequency.png', marks=marks)
     fig_sticks(a, terrain, out / 'stick_diagram.png')
     clip = None
     if video:

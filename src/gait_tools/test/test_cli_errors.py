@@ -18,7 +18,8 @@ from biped_sim.model import JOINT_NAMES
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.params import CPG_JOINT_NAMES
 from gait_tools.bag import GRAPH_TOPICS, BagReadError, BagWriter, bag_summary, make_typestore
-from gait_tools.gait_report import FIGURES, stick_frames, time_windows, write_series_report
+from gait_tools.gait_report import (FIGURES, segment_times, stick_frames, time_windows,
+                                    write_series_report)
 from gait_tools.harness import ClosedLoop, load_preset
 from gait_tools.series import TOPICS, WalkSeries, read_walk
 
@@ -353,6 +354,18 @@ def test_the_time_series_show_the_start_and_the_end_of_a_long_run():
     assert time_windows(0.0, 5.0) == [('first 3 s', 0.0, 3.0)]   # the two would overlap
     assert time_windows(0.0, 1.2) == [('first 3 s', 0.0, 1.2)]
     assert time_windows(2.0, 2.0) == [('first 3 s', 2.0, 2.0)]
+
+
+def test_a_v_run_marks_when_the_trunk_reached_the_downhill_and_the_upslope():
+    t = np.arange(0.0, 30.0, 0.001)
+    a = {'t': t, 'trunk_x': 0.1 * t}
+    v = TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=1.0)  # down at 0.2, up at 1.2
+    (down, t_down), (up, t_up) = segment_times(a, v)
+    assert (down, up) == ('down', 'up')
+    assert t_down == pytest.approx(2.0, abs=2e-3) and t_up == pytest.approx(12.0, abs=2e-3)
+    assert segment_times({'t': t[:5000], 'trunk_x': 0.1 * t[:5000]}, v) == [
+        ('down', pytest.approx(2.0, abs=2e-3))]   # stopped before the V's bottom
+    assert segment_times(a, TerrainSpec()) == []
 
 
 def test_stick_shades_are_valid_colours_for_any_number_of_frames():
