@@ -1,6 +1,6 @@
 """gait_report: figures, summary.json and index.html of a recorded walk.
 
-    gait_report BAG [--out DIR] [--terrain KIND] [--slope-deg D] [--transition-m X]
+    gait_report BAG [BAG_B] [--out DIR] [--terrain KIND] [--slope-deg D] [--transition-m X]
                 [--roughness M] [--seed N] [--preset NAME] [--salvage] [--no-video]
 
 BAG is a rosbag2 of the walking graph (scripts/walk records one; so does `ros2 bag record`
@@ -16,6 +16,11 @@ body velocity (5.17), CPG frequency (5.18), a stick diagram (5.7).
 walk.mp4 replays the run (ground-truth trunk pose and joint angles) with MuJoCo's offscreen
 renderer (gait_tools.video) and is shown at the top of the page; --no-video skips it. Where
 no OpenGL backend works, the page and stderr say so in one line and the rest is written.
+
+With two bags (e.g. a sync and a realtime run, or two presets on one terrain) the report of each
+goes to OUT/a and OUT/b, and OUT/index.html sets them side by side: the summary table with a
+column of differences (B - A), the two videos and each figure of the two next to each other;
+stdout gets {"a": summary, "b": summary}.
 
 --salvage reads a bag whose recording did not finish (an MCAP file without metadata.yaml, or
 with a truncated tail: a crashed recorder) as far as it can be read (gait_tools.bag).
@@ -383,11 +388,60 @@ img{{max-width:100%}}th{{text-align:left;padding-right:1em}}.note{{color:#555}}<
     return summary, clip
 
 
+def run_label(bag: Path) -> str:
+    """A short name of the run of `bag`: its run folder for scripts/walk's <run>/bag, else the
+    bag's own name."""
+    bag = Path(bag)
+    return bag.parent.name or str(bag) if bag.name == 'bag' else bag.stem
+
+
+def write_comparison(series: tuple[WalkSeries, WalkSeries], bags: tuple[Path, Path], out: Path,
+                     terrain: TerrainSpec, preset: str | None, video: bool = True) -> dict:
+    """Two runs side by side: each run's whole report in out/a and out/b, and out/index.html
+    with the summary table (A, B and B - A) and each figure and video of the two next to each
+    other. Returns {'a': summary, 'b': summary, 'clips': [VideoResult | None, ...]}."""
+    summaries, clips = [], []
+    for part, run, bag in zip(('a', 'b'), series, bags):
+        summary, clip = write_series_report(run, bag, out / part, terrain, preset, video)
+        summaries.append(summary)
+        clips.append(clip)
+    labels = [html.escape(run_label(bag)) for bag in bags]
+    rows = ''.join('<tr>' + f'<th>{html.escape(label)}</th>' + ''.join(
+        f'<td>{html.escape(cell)}</td>' for cell in cells) + '</tr>'
+        for label, *cells in metrics.comparison_rows(*summaries))
+
+    def pair(cells):
+        return '<div class="pair">' + ''.join(f'<div>{cell}</div>' for cell in cells) + '</div>'
+    movies = pair(f'<video src="{part}/walk.mp4" controls loop muted playsinline></video>'
+                  if clip is not None and clip.path is not None else
+                  f'<p>{html.escape(clip.message) if clip is not None else "no video"}</p>'
+                  for part, clip in zip(('a', 'b'), clips)) if video else ''
+    figures = ''.join(f'<h2>{html.escape(title)}</h2>' + pair(
+        f'<img src="{part}/{name}" alt="{html.escape(title)}, {label}">'
+        for part, label in zip(('a', 'b'), labels)) for name, title in FIGURES)
+    (out / 'index.html').write_text(f"""<!doctype html>
+<html><head><meta charset="utf-8"><title>Gait report: {labels[0]} and {labels[1]}</title>
+<style>body{{font-family:sans-serif;max-width:1400px;margin:auto}}
+.pair{{display:flex;gap:1em}}.pair>div{{flex:1}}img,video{{max-width:100%}}
+th,td{{text-align:left;padding-right:1.5em}}</style></head>
+<body><h1>Gait report: two runs</h1>
+<p>A: <a href="a/index.html">{labels[0]}</a> (<code>{html.escape(str(bags[0]))}</code>);
+B: <a href="b/index.html">{labels[1]}</a> (<code>{html.escape(str(bags[1]))}</code>);
+{html.escape(terrain.describe())}.</p>
+{movies}<table><tr><th></th><th>A: {labels[0]}</th><th>B: {labels[1]}</th><th>B - A</th></tr>
+{rows}</table>{figures}</body></html>
+""")
+    return {'a': summaries[0], 'b': summaries[1], 'clips': clips}
+
+
 def main(argv=None) -> int:
     parser = ArgumentParser(prog='gait_report', description=__doc__.split('\n')[0])
-    parser.add_argument('bag', type=Path, help='the bag: a rosbag2 folder or an .mcap file')
+    parser.add_argument('bags', type=Path, nargs='+', metavar='BAG',
+                        help='the bag: a rosbag2 folder or an .mcap file; two bags: the two '
+                        'runs side by side')
     parser.add_argument('--out', type=Path, default=None,
-                        help='output folder (default: report/ next to the bag)')
+                        help='output folder (default: report/ next to the bag; for two bags '
+                        'comparison/ next to the first)')
     parser.add_argument('--terrain', choices=TERRAIN_KINDS, default='level')
     parser.add_argument('--slope-deg', type=number(-MAX_SLOPE_DEG, MAX_SLOPE_DEG, 'deg'),
                         default=0.0)
@@ -403,36 +457,49 @@ def main(argv=None) -> int:
     parser.add_argument('--salvage', action='store_true',
                         help='read what can be read of a truncated MCAP (a crashed recording)')
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    out = args.out or args.bag.parent / 'report'
+    if len(args.bags) > 2:
+        parser.error(f'one bag, or two to compare; got {len(args.bags)}')
+    out = args.out or args.bags[0].parent / ('report' if len(args.bags) == 1 else 'comparison')
     terrain = TerrainSpec(kind=args.terrain, slope_deg=args.slope_deg,
                           transition_m=args.transition_m,
                           roughness_m=args.roughness if args.terrain == 'uneven' else 0.0,
                           seed=args.seed)
+    series = []
+    for bag in args.bags:
+        try:
+            run = read_walk(bag, salvage=args.salvage)
+        except BagReadError as exc:
+            print(f'gait_report: {exc}', file=sys.stderr)
+            return 2
+        except ValueError as exc:
+            print(f'gait_report: error: {exc}', file=sys.stderr)
+            return 2
+        except OSError as exc:  # the cpg_msgs definitions are missing: not a bad input
+            print(f'gait_report: error: {exc}', file=sys.stderr)
+            return 1
+        for note in run.salvage_notes:
+            print(f'gait_report: salvaged: {note}', file=sys.stderr)
+        series.append(run)
     try:
-        s = read_walk(args.bag, salvage=args.salvage)
-    except BagReadError as exc:
-        print(f'gait_report: {exc}', file=sys.stderr)
-        return 2
+        if len(series) == 1:
+            summary, clip = write_series_report(series[0], args.bags[0], out, terrain,
+                                                args.preset, args.video)
+            clips = [clip]
+        else:
+            summary = write_comparison(tuple(series), tuple(args.bags), out, terrain,
+                                       args.preset, args.video)
+            clips = summary.pop('clips')
     except ValueError as exc:
-        print(f'gait_report: error: {exc}', file=sys.stderr)
-        return 2
-    except OSError as exc:  # the cpg_msgs definitions are missing: not a bad input
-        print(f'gait_report: error: {exc}', file=sys.stderr)
-        return 1
-    for note in s.salvage_notes:
-        print(f'gait_report: salvaged: {note}', file=sys.stderr)
-    try:
-        summary, clip = write_series_report(s, args.bag, out, terrain, args.preset,
-                                            args.video)
-    except ValueError as exc:
-        print(f'gait_report: error: {args.bag}: {exc}', file=sys.stderr)
+        print(f'gait_report: error: {" and ".join(map(str, args.bags))}: {exc}',
+              file=sys.stderr)
         return 2
     except OSError as exc:
         print(f'gait_report: cannot write {out}: {exc.strerror or exc}', file=sys.stderr)
         return 1
     print(json.dumps(summary))
-    if clip is not None:
-        print(f'gait_report: {clip.message}', file=sys.stderr)
+    for clip in clips:
+        if clip is not None:
+            print(f'gait_report: {clip.message}', file=sys.stderr)
     print(f'gait_report: wrote {out}/index.html', file=sys.stderr)
     return 0
 

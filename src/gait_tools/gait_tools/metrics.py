@@ -159,3 +159,38 @@ def summary_rows(r: Mapping) -> list[tuple[str, str]]:
         rows.append(('wall time', f"{fmt(r['wall_time_s'], ' s', 2)} (real-time factor "
                                   f"{fmt(r['real_time_factor'], '', 1)})"))
     return rows
+
+
+#: The numbers comparison_rows sets side by side: (label, key, unit, digits).
+COMPARED = (('sim time', 'sim_time_s', ' s', 2), ('distance', 'distance_m', ' m', 3),
+            ('mean speed', 'mean_speed_mps', ' m/s', 3), ('steps', 'steps', '', 0),
+            ('step frequency', 'step_frequency_hz', ' Hz', 2),
+            ('CPG frequency', 'cpg_frequency_hz', ' Hz', 2), ('stride CV', 'stride_cv', '', 3),
+            ('real-time factor', 'real_time_factor', '', 1))
+
+
+def comparison_rows(a: Mapping, b: Mapping) -> list[tuple[str, str, str, str]]:
+    """Two summaries side by side as (label, A, B, B - A) rows, rounded as summary_rows
+    rounds them; the difference is 'n/a' where either lacks the number."""
+    def fmt(value, unit, digits):
+        return 'n/a' if value is None else f'{value:.{digits}f}{unit}'
+
+    def fell(r):
+        return f"yes, at {fmt(r['fall_time_s'], ' s', 2)}" if r['fell'] else 'no'
+    rows = [('fell', fell(a), fell(b), '')]
+    for label, key, unit, digits in COMPARED:
+        x, y = a.get(key), b.get(key)
+        difference = 'n/a' if x is None or y is None else f'{y - x:+.{digits}f}{unit}'
+        rows.append((label, fmt(x, unit, digits), fmt(y, unit, digits), difference))
+    segments_b = {seg['name']: seg for seg in b.get('segments') or []}
+    for seg in a.get('segments') or []:
+        other = segments_b.get(seg['name'])
+        if other is None:
+            continue
+        for label, key, unit, digits in (('CPG', 'cpg_frequency_hz', ' Hz', 2),
+                                         ('speed', 'mean_speed_mps', ' m/s', 3)):
+            x, y = seg[key], other[key]
+            difference = 'n/a' if x is None or y is None else f'{y - x:+.{digits}f}{unit}'
+            rows.append((f"  {seg['name']}: {label}", fmt(x, unit, digits),
+                         fmt(y, unit, digits), difference))
+    return rows

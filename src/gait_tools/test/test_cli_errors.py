@@ -438,3 +438,28 @@ def test_gait_eval_refuses_a_video_in_a_missing_folder(tmp_path):
     proc = run('gait_tools.gait_eval', '--duration', '0.1', '--video',
                tmp_path / 'missing' / 'walk.mp4')
     assert_one_line(proc, 2, 'gait_eval: error: --video', 'is not a folder')
+
+
+def test_two_bags_are_reported_side_by_side_with_their_differences(tmp_path):
+    a = write_walk_bag(tmp_path / 'short' / 'bag', 251)
+    b = write_walk_bag(tmp_path / 'long' / 'bag', 1001)
+    out = tmp_path / 'both'
+    proc = run('gait_tools.gait_report', a, b, '--out', out, '--no-video')
+    assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
+    summaries = json.loads(proc.stdout)
+    assert summaries['a']['sim_time_s'] == pytest.approx(0.25)
+    assert summaries['b']['sim_time_s'] == pytest.approx(1.0)
+    page = (out / 'index.html').read_text()
+    assert '<th>A: short</th><th>B: long</th><th>B - A</th>' in page
+    assert '<tr><th>sim time</th><td>0.25 s</td><td>1.00 s</td><td>+0.75 s</td></tr>' in page
+    for part in ('a', 'b'):
+        assert (out / part / 'index.html').exists()
+    for name in referenced_files(page):
+        assert (out / name).stat().st_size > 0, name
+    assert sum(f'src="a/{name}"' in page and f'src="b/{name}"' in page
+               for name, _ in FIGURES) == len(FIGURES)
+
+
+def test_three_bags_are_refused(tmp_path):
+    proc = run('gait_tools.gait_report', 'x', 'y', 'z')
+    assert_one_line(proc, 2, 'gait_report: error:', 'one bag, or two to compare; got 3')
