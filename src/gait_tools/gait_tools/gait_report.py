@@ -265,18 +265,24 @@ def fig_frequency(a, path, marks=()):
     plt.close(fig)
 
 
-def stick_frames(t: np.ndarray, span_s: float, every_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """Rows of the stick figures (the first sample of each `every_s` within the first `span_s`)
-    and their alpha, from 0.2 (first) to 1.0 (last), clipped: 0.2 + 0.8 n / (N - 1) rounds
-    above 1 for N = 4, 7, 13, 25, which matplotlib refuses as a colour."""
+def stick_frames(t: np.ndarray, span_s: float, every_s: float,
+                 start_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of the stick figures (the first sample of each `every_s` within `span_s` from
+    `start_s`, default the first sample) and their alpha, from 0.2 (first) to 1.0 (last),
+    clipped: 0.2 + 0.8 n / (N - 1) rounds above 1 for N = 4, 7, 13, 25, which matplotlib
+    refuses as a colour."""
+    start = t[0] if start_s is None else max(float(start_s), float(t[0]))
     picks = np.flatnonzero(np.diff(np.floor(t / every_s), prepend=-1) > 0)
-    picks = picks[t[picks] <= t[0] + span_s]
+    picks = picks[(t[picks] >= start - 1e-12) & (t[picks] <= start + span_s)]
+    if picks.size == 0:   # a start after the run's end: its last sample
+        picks = np.array([len(t) - 1])
     shades = np.clip(0.2 + 0.8 * np.arange(len(picks)) / max(1, len(picks) - 1), 0.0, 1.0)
     return picks, shades
 
 
-def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
-    """Sagittal stick figures from forward kinematics of the MuJoCo model."""
+def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08, start_s=None):
+    """Sagittal stick figures from forward kinematics of the MuJoCo model, over the ground
+    walked (the terrain's height along x), for `span_s` from `start_s` (default: the start)."""
     import mujoco
 
     from biped_sim.simulator import BipedSim
@@ -284,7 +290,7 @@ def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
     model, data = sim.model, mujoco.MjData(sim.model)
     chain = ['trunk', '{s}_thigh', '{s}_shank', '{s}_foot']
     fig, ax = plt.subplots(figsize=(11, 3.5))
-    picks, shades = stick_frames(a['t'], span_s, every_s)
+    picks, shades = stick_frames(a['t'], span_s, every_s, start_s)
     for k, shade in zip(picks, shades):
         data.qpos[0:3] = a['trunk_position'][k]
         x, y, z, w = a['trunk_orientation'][k]
@@ -309,7 +315,9 @@ def fig_sticks(a, terrain: TerrainSpec, path, span_s=2.5, every_s=0.08):
     ax.set_aspect('equal')
     ax.set_xlabel('x [m]')
     ax.set_ylabel('z [m]')
-    ax.set_title(f'first {span_s} s, every {every_s} s (left blue, right red; later darker)',
+    when = (f'first {span_s} s' if start_s is None else
+            f'{span_s} s from t = {float(a["t"][picks[0]]):.1f} s')
+    ax.set_title(f'{when}, every {every_s} s (left blue, right red; later darker)',
                  fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -355,6 +363,12 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     fig_velocity(a, summary, out / 'body_velocity.png', marks=marks)
     fig_frequency(a, out / 'cpg_frequency.png', marks=marks)
     fig_sticks(a, terrain, out / 'stick_diagram.png')
+    extra = []
+    bottom = [t for name, t in marks if name == 'up']
+    if bottom:   # a V run that reached the upslope: the steps across the V's bottom too
+        fig_sticks(a, terrain, out / 'stick_diagram_v.png', start_s=bottom[0] - 1.25)
+        extra.append(('stick_diagram_v.png', "Stick diagram across the V's bottom "
+                      '(section 5.8)'))
     clip = None
     if video:
         clip = write_video(Trajectory(a['t'], a['trunk_position'], a['trunk_orientation'],
@@ -363,7 +377,7 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     rows = ''.join(f'<tr><th>{html.escape(label)}</th><td>{html.escape(value)}</td></tr>'
                    for label, value in metrics.summary_rows(summary))
     figures = ''.join(f'<h2>{html.escape(title)}</h2><img src="{name}" alt="{title}">'
-                      for name, title in FIGURES)
+                      for name, title in FIGURES + extra)
     verdict = (f"fell at {summary['fall_time_s']:.2f} s" if summary['fell']
                else f"walked {summary['distance_m']:.2f} m in {summary['sim_time_s']:.1f} s "
                'without falling')

@@ -463,3 +463,19 @@ def test_two_bags_are_reported_side_by_side_with_their_differences(tmp_path):
 def test_three_bags_are_refused(tmp_path):
     proc = run('gait_tools.gait_report', 'x', 'y', 'z')
     assert_one_line(proc, 2, 'gait_report: error:', 'one bag, or two to compare; got 3')
+
+
+def test_a_v_run_that_reached_the_upslope_gets_the_sticks_across_the_bottom(tmp_path):
+    series = short_series(3001)
+    series.trunk_position[:, 0] = 0.5 * series.odom_t   # reaches the upslope (1.2 m) at 2.4 s
+    v = TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=1.0)
+    write_series_report(series, Path('bag'), tmp_path, v, 'default', video=False)
+    page = (tmp_path / 'index.html').read_text()
+    assert 'src="stick_diagram_v.png"' in page
+    assert (tmp_path / 'stick_diagram_v.png').stat().st_size > 0
+    picks, _ = stick_frames(series.joints_t, 2.5, 0.08, start_s=2.4 - 1.25)
+    assert series.joints_t[picks[0]] == pytest.approx(1.2) and len(picks) == 23
+    # a level run has none
+    write_series_report(series, Path('bag'), tmp_path / 'level', TerrainSpec(), 'default',
+                        video=False)
+    assert not (tmp_path / 'level' / 'stick_diagram_v.png').exists()
