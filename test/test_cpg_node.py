@@ -131,9 +131,3 @@ def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
         longest = max(longest, consecutive)
     assert longest < 20, f'{longest + 1} consecutive states answered one by one: a backlog'
 
-
-def test_the_harness_leaves_out_exactly_the_nodes_own_parameters():
-    # a preset may set any of them (scripts/walk does); the in-process loop must skip them all
-    from cpg_generator.cpg_node import NODE_SPECS
-    from gait_tools.harness import CPG_NODE_ONLY
-    assert set(CPG_NODE_ONLY) == {spec.name for spec in NODE_SPECS} | {'use_sim_time'}

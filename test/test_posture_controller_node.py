@@ -159,8 +159,3 @@ def test_out_of_range_start_up_parameter_exits_non_zero_naming_it(ros_env):
     assert proc.returncode != 0
     assert 'hip_kp' in proc.stderr and '-3.0' in proc.stderr
 
-
-def test_the_harness_leaves_out_exactly_the_nodes_own_parameters():
-    from gait_tools.harness import CONTROLLER_NODE_ONLY
-    from posture_controller.posture_controller_node import NODE_SPECS
-    assert set(CONTROLLER_NODE_ONLY) == {spec.name for spec in NODE_SPECS} | {'use_sim_time'}

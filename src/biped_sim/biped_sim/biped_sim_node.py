@@ -50,7 +50,6 @@ non-finite value is ever published.
 from __future__ import annotations
 
 import collections
-import functools
 import math
 import sys
 import time
@@ -76,64 +75,66 @@ from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
 from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
+from node_support.spec import ParameterSpec
 from node_support.readiness import (PublisherHandshake, parse_topic_counts,
                                     writers_matched)
 from node_support.throttle import ThrottledLog
 
-
-
-Spec = functools.partial(spec_params.Spec, runtime_changeable=False)
-"""A node parameter (node_support.parameters.Spec); none can change at run time."""
 
 #: How many command latencies a realtime run keeps for its p50/p99 (the newest; about 8 min
 #: at 5 ms, bounded so a long run does not grow without end).
 COMMAND_LATENCY_SAMPLES = 100_000
 
 PARAMETER_SPECS = (
-    Spec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
-         'arrives; realtime: step at wall-clock pace', choices=('sync', 'realtime')),
-    Spec('control_period', float, 0.001, 's', 'time between published states; each command '
-         'is held this long (an integer multiple of physics_timestep)', 0.0001, 0.1),
-    Spec('physics_timestep', float, PHYSICS_TIMESTEP_S, 's', 'MuJoCo step (thesis T_s = 0.5 ms)',
-         0.00001, 0.002),
-    Spec('terrain', str, 'level', '', 'ground shape', choices=TERRAIN_KINDS),
-    Spec('slope_deg', float, 0.0, 'deg', "incline of 'slope' (positive uphill) and of "
-         "'slope_down_up' (magnitude)", -30.0, 30.0),
-    Spec('transition_m', float, 1.0, 'm', "length of the downhill part of 'slope_down_up'",
-         0.05, 100.0),
-    Spec('roughness_m', float, 0.0, 'm', "height amplitude of 'uneven'", 0.0, 0.05),
-    Spec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, MAX_SEED),
-    Spec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
-         'from; empty for the home keyframe', item=float, length=len(JOINT_NAMES),
-         allow_empty=True),
-    Spec('torque_limits', list, list(DEFAULT_TORQUE_LIMITS), 'N m', 'motor torque limit '
-         'per joint, in joint_names order, each in (0, 1000]', item=float,
-         length=len(JOINT_NAMES)),
-    Spec('joints', list, list(JOINT_NAMES), '', 'order of the values in '
-         '/effort_controller/commands', item=str, length=len(JOINT_NAMES)),
-    Spec('command_timeout', float, 0.1, 's', 'realtime: a command older than this (wall '
-         'clock) is replaced by zero torque', 0.001, 60.0),
-    Spec('sync_timeout', float, 1.0, 's', 'sync: wall time without a command before warning '
-         'and re-publishing the state', 0.01, 60.0),
-    Spec('command_delay_periods', int, 0, '', 'each command acts this many control periods '
-         'after the state it answers (zero torque before the first): a robot\'s command '
-         'latency, deterministic in sync mode (gait_eval --latency-ms computes the same)', 0,
-         100),
-    Spec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
-         'start stepping once each of these is connected: /topic or /topic:N, N >= 0 '
-         'subscribers (default 1); for a topic this node publishes, N readers its writer '
-         'has matched; see the module docstring', item=str),
-    Spec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm', 'fallen when the trunk centre is '
-         'lower than this above the ground', 0.0, 0.3),
-    Spec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg', 'fallen when the trunk tilts '
-         'more than this from vertical', 1.0, 180.0),
-    Spec('push_duration', float, 0.1, 's', 'how long a ~/push wrench is applied', 0.0005,
-         10.0),
-    Spec('duration', float, 0.0, 's', 'sim time after which the node exits; 0 runs until '
-         'stopped', 0.0, 1e6),
-    Spec('progress_period', float, 0.0, 's', 'log a progress line (t, distance, speed, '
-         'touchdowns) every this much sim time; 0 disables it', 0.0, 3600.0),
-    Spec('viewer', bool, False, '', 'open the MuJoCo viewer (needs a display)'),
+    ParameterSpec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
+                  'arrives; realtime: step at wall-clock pace', choices=('sync', 'realtime')),
+    ParameterSpec('control_period', float, 0.001, 's',
+                  'time between published states; each command '
+                  'is held this long (an integer multiple of physics_timestep)', 0.0001, 0.1),
+    ParameterSpec('physics_timestep', float, PHYSICS_TIMESTEP_S, 's',
+                  'MuJoCo step (thesis T_s = 0.5 ms)', 0.00001, 0.002),
+    ParameterSpec('terrain', str, 'level', '', 'ground shape', choices=TERRAIN_KINDS),
+    ParameterSpec('slope_deg', float, 0.0, 'deg', "incline of 'slope' (positive uphill) and of "
+                  "'slope_down_up' (magnitude)", -30.0, 30.0),
+    ParameterSpec('transition_m', float, 1.0, 'm', "length of the downhill part of 'slope_down_up'",
+                  0.05, 100.0),
+    ParameterSpec('roughness_m', float, 0.0, 'm', "height amplitude of 'uneven'", 0.0, 0.05),
+    ParameterSpec('seed', int, 0, '', "random seed of the 'uneven' height field", 0, MAX_SEED),
+    ParameterSpec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
+                  'from; empty for the home keyframe', item=float, length=len(JOINT_NAMES),
+                  allow_empty=True),
+    ParameterSpec('torque_limits', list, list(DEFAULT_TORQUE_LIMITS), 'N m', 'motor torque limit '
+                  'per joint, in joint_names order, each in (0, 1000]', item=float,
+                  length=len(JOINT_NAMES)),
+    ParameterSpec('joints', list, list(JOINT_NAMES), '', 'order of the values in '
+                  '/effort_controller/commands', item=str, length=len(JOINT_NAMES)),
+    ParameterSpec('command_timeout', float, 0.1, 's', 'realtime: a command older than this (wall '
+                  'clock) is replaced by zero torque', 0.001, 60.0),
+    ParameterSpec('sync_timeout', float, 1.0, 's',
+                  'sync: wall time without a command before warning '
+                  'and re-publishing the state', 0.01, 60.0),
+    ParameterSpec('command_delay_periods', int, 0, '',
+                  'each command acts this many control periods '
+                  'after the state it answers (zero torque before the first): a robot\'s command '
+                  'latency, deterministic in sync mode (gait_eval --latency-ms computes the '
+                  'same)', 0, 100),
+    ParameterSpec('wait_for_topics', list, ['/joint_states', '/effort_controller/commands'], '',
+                  'start stepping once each of these is connected: /topic or /topic:N, N >= 0 '
+                  'subscribers (default 1); for a topic this node publishes, N readers its writer '
+                  'has matched; see the module docstring', item=str),
+    ParameterSpec('fall_height', float, DEFAULT_FALL_HEIGHT_M, 'm',
+                  'fallen when the trunk centre is '
+                  'lower than this above the ground', 0.0, 0.3),
+    ParameterSpec('fall_tilt_deg', float, DEFAULT_FALL_TILT_DEG, 'deg',
+                  'fallen when the trunk tilts '
+                  'more than this from vertical', 1.0, 180.0),
+    ParameterSpec('push_duration', float, 0.1, 's', 'how long a ~/push wrench is applied', 0.0005,
+                  10.0),
+    ParameterSpec('duration', float, 0.0, 's', 'sim time after which the node exits; 0 runs until '
+                  'stopped', 0.0, 1e6),
+    ParameterSpec('progress_period', float, 0.0, 's', 'log a progress line (t, distance, speed, '
+                  'touchdowns) every this much sim time; 0 disables it', 0.0, 3600.0),
+    ParameterSpec('viewer', bool, False, '', 'open the MuJoCo viewer (needs a display)'),
 )
 _SPECS = {s.name: s for s in PARAMETER_SPECS}
 

@@ -41,9 +41,8 @@ from sensor_msgs.msg import JointState
 
 from cpg_generator.factory import create_cpg
 from cpg_generator.matsuoka import MAX_STEP_DT
-from cpg_generator.params import (CPG_JOINT_NAMES, PARAMETER_SPECS, parameter_names,
+from cpg_generator.params import (NODE_SPECS, PARAMETER_SPECS, parameter_names,
                                   validate_parameter)
-from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
 from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
@@ -56,28 +55,7 @@ from node_support.throttle import ThrottledLog
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 
-#: The node's own parameters (the CPG's are cpg_generator.params.PARAMETER_SPECS).
-NODE_SPECS = (
-    spec_params.Spec('joint_names', list, list(CPG_JOINT_NAMES), '',
-                     'the joints the four oscillators drive, in the order l_hip, l_knee, '
-                     'r_hip, r_knee: read from /joint_states, named in the targets',
-                     item=str, length=4),
-    spec_params.Spec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
-                     '(newest wrenches)', choices=('sync', 'realtime')),
-    spec_params.Spec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
-                     'a leg is in stance (its feedback active) when its foot normal force '
-                     'exceeds this', *STANCE_FORCE_THRESHOLD_RANGE_N),
-    spec_params.Spec('ready_when_matched', list, [], '',
-                     'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
-                     'create ~/ready once each writer has matched N readers; empty: at once',
-                     item=str),
-)
 OWN_TOPICS = ('/cpg/joint_targets', '/cpg/state')
-
-
-def _validate(name, value):
-    validate_parameter(name, value)
-    return float(value) if isinstance(value, int) and not isinstance(value, bool) else value
 
 
 class CpgNode(Node):
@@ -86,7 +64,7 @@ class CpgNode(Node):
     def __init__(self) -> None:
         super().__init__('cpg_node')
         specs = list(PARAMETER_SPECS.values())
-        values = spec_params.declare(self, specs, _validate)
+        values = spec_params.declare(self, specs, validate_parameter)
         try:
             self.cpg = create_cpg(values)
         except ValueError as exc:
@@ -154,7 +132,7 @@ class CpgNode(Node):
     def _validate_live(self, name, value):
         if name not in parameter_names(self.cpg.model):
             raise ValueError(f'{name} is not a parameter of the {self.cpg.model} model')
-        return _validate(name, value)
+        return validate_parameter(name, value)
 
     def _apply(self, name, value) -> None:
         self.cpg.set_parameter(name, value)

@@ -28,6 +28,9 @@ from typing import Any
 
 import yaml
 from node_support.joints import CPG_JOINT_NAMES  # noqa: F401 (re-exported)
+from node_support.spec import ParameterSpec
+
+from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
 
 # CPG_JOINT_NAMES (re-exported): order of the four oscillators, their outputs and every
 # length-4 CPG array (the graph's joint-name contract, node_support.joints).
@@ -49,38 +52,16 @@ _VDP = (MODEL_VAN_DER_POL,)
 _DEG = math.pi / 180.0
 
 
-@dataclass(frozen=True)
-class ParameterSpec:
-    """Description of one CPG parameter (one row of :data:`PARAMETER_SPECS`).
-
-    ``type`` is ``float`` or ``str``. Float parameters have an inclusive range
-    [``min_value``, ``max_value``]; string parameters a tuple of ``choices``.
-    ``runtime`` tells whether the value may change on a running CPG
-    (:meth:`MatsuokaCpg.set_parameter`) without rebuilding it. ``models`` lists the models
-    that read the parameter.
-    """
-
-    name: str
-    type: type
-    default: Any
-    unit: str
-    description: str
-    min_value: float | None = None
-    max_value: float | None = None
-    choices: tuple[str, ...] = ()
-    runtime: bool = False
-    models: tuple[str, ...] = _BOTH
-
-
 def _f(name, default, unit, lo, hi, description, runtime=False, models=_BOTH):
-    return ParameterSpec(name, float, float(default), unit, description, float(lo), float(hi),
-                         (), runtime, models)
+    """A float parameter of the CPG (node_support.spec.ParameterSpec)."""
+    return ParameterSpec(name, float, float(default), unit, description, min=float(lo),
+                         max=float(hi), runtime=runtime, models=models)
 
 
 _SPEC_LIST = (
     ParameterSpec('model', str, MODEL_MATSUOKA, '', 'CPG model: Matsuoka neurons (eq. 5.1-5.3) '
                   'or coupled Van der Pol oscillators (appendix A).',
-                  choices=(MODEL_MATSUOKA, MODEL_VAN_DER_POL)),
+                  choices=(MODEL_MATSUOKA, MODEL_VAN_DER_POL), models=_BOTH),
     # --- Matsuoka CPG, eq. 5.1-5.3 and Table 5.2 ---------------------------------------------
     _f('tonic_input', 5.0, 'rad', 0.0, 50.0,
        'u0: constant excitatory input to every neuron (eq. 5.1, Table 5.2).', True, _MATSUOKA),
@@ -185,6 +166,25 @@ _SPEC_LIST = (
 PARAMETER_SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in _SPEC_LIST}
 
 
+#: cpg_node's own parameters (the CPG's are PARAMETER_SPECS above): pure, so the in-process
+#: harness (gait_tools.harness) leaves out exactly these without importing the node.
+NODE_SPECS = (
+    ParameterSpec('joint_names', list, list(CPG_JOINT_NAMES), '',
+                  'the joints the four oscillators drive, in the order l_hip, l_knee, '
+                  'r_hip, r_knee: read from /joint_states, named in the targets',
+                  item=str, length=4),
+    ParameterSpec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
+                  '(newest wrenches)', choices=('sync', 'realtime')),
+    ParameterSpec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
+                  'a leg is in stance (its feedback active) when its foot normal force '
+                  'exceeds this', *STANCE_FORCE_THRESHOLD_RANGE_N),
+    ParameterSpec('ready_when_matched', list, [], '',
+                  'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
+                  'create ~/ready once each writer has matched N readers; empty: at once',
+                  item=str),
+)
+
+
 def parameter_names(model: str) -> tuple[str, ...]:
     """Names of the parameters read by ``model`` ('matsuoka' or 'van_der_pol')."""
     if model not in _BOTH:
@@ -192,12 +192,12 @@ def parameter_names(model: str) -> tuple[str, ...]:
     return tuple(name for name, spec in PARAMETER_SPECS.items() if model in spec.models)
 
 
-def validate_parameter(name: str, value: Any) -> None:
-    """Check one parameter value; return None or raise ValueError.
+def validate_parameter(name: str, value: Any) -> Any:
+    """The value to use for one parameter (a float for a float parameter), or ValueError.
 
     The message names the parameter, the value and the allowed range with its unit, e.g.
     ``tonic_input=-1.0 out of range [0.0, 50.0] (rad)``. Float parameters accept ints (not
-    bools) and must be finite.
+    bools) and must be finite. The same signature as posture_controller's validator.
     """
     spec = PARAMETER_SPECS.get(name)
     if spec is None:
@@ -205,13 +205,14 @@ def validate_parameter(name: str, value: Any) -> None:
     if spec.type is str:
         if not isinstance(value, str) or value not in spec.choices:
             raise ValueError(f'{name}={value!r} not one of {spec.choices}')
-        return
+        return value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f'{name}={value!r} must be a number in [{spec.min_value}, '
-                         f'{spec.max_value}] ({spec.unit})')
-    if not (math.isfinite(value) and spec.min_value <= value <= spec.max_value):
-        raise ValueError(f'{name}={value!r} out of range [{spec.min_value}, {spec.max_value}] '
+        raise ValueError(f'{name}={value!r} must be a number in [{spec.min}, '
+                         f'{spec.max}] ({spec.unit})')
+    if not (math.isfinite(value) and spec.min <= value <= spec.max):
+        raise ValueError(f'{name}={value!r} out of range [{spec.min}, {spec.max}] '
                          f'({spec.unit})')
+    return float(value)
 
 
 def _default(name):
@@ -231,10 +232,9 @@ class _ParamsBase:
                     raise ValueError(f'model={value!r} but this parameter set is for '
                                      f'model={self.MODEL!r}')
                 continue
-            validate_parameter(field.name, value)
-            if PARAMETER_SPECS[field.name].type is float:
-                # Store plain floats: ints from YAML would otherwise leak into the hot path.
-                object.__setattr__(self, field.name, float(value))
+            # validated floats are plain floats: ints from YAML would otherwise leak into
+            # the hot path
+            object.__setattr__(self, field.name, validate_parameter(field.name, value))
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]):

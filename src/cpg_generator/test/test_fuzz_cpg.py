@@ -32,7 +32,7 @@ STATE_FIELDS = ('u_extensor', 'u_flexor', 'v_extensor', 'v_flexor', 'y_extensor'
 def in_range(spec):
     if spec.type is str:
         return st.sampled_from(spec.choices)
-    return st.floats(spec.min_value, spec.max_value)
+    return st.floats(spec.min, spec.max)
 
 
 @st.composite
@@ -108,9 +108,9 @@ def test_finite_inputs_give_finite_targets_or_a_divergence_error(values, sequenc
 
 def out_of_range(spec):
     """Values a float spec must refuse: outside its range, non-finite, or not a number."""
-    below = st.floats(max_value=spec.min_value, exclude_max=True, allow_nan=False,
+    below = st.floats(max_value=spec.min, exclude_max=True, allow_nan=False,
                       allow_infinity=False)
-    above = st.floats(min_value=spec.max_value, exclude_min=True, allow_nan=False,
+    above = st.floats(min_value=spec.max, exclude_min=True, allow_nan=False,
                       allow_infinity=False)
     return st.one_of(below, above, st.sampled_from([math.nan, math.inf, -math.inf]),
                      st.text(max_size=5), st.none(), st.booleans(), st.just([1.0]))

@@ -44,7 +44,7 @@ def test_every_spec_is_complete_and_its_default_valid():
         assert spec.name == name and spec.description and spec.models
         validate_parameter(name, spec.default)
         if spec.type is float:
-            assert spec.min_value < spec.max_value
+            assert spec.min < spec.max
     for cls, model in ((MatsuokaCpgParams, 'matsuoka'), (VanDerPolCpgParams, 'van_der_pol')):
         fields = {f.name for f in dataclasses.fields(cls)}
         assert fields == set(parameter_names(model))

@@ -28,4 +28,4 @@ def test_each_row_matches_its_spec(name):
     assert kind == 'double'
     assert number(default) == pytest.approx(spec.default)
     assert unit.split()[0] == spec.unit
-    assert bounds(span) == pytest.approx((spec.min_value, spec.max_value))
+    assert bounds(span) == pytest.approx((spec.min, spec.max))

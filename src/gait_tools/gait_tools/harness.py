@@ -39,20 +39,20 @@ from biped_sim.simulator import BipedSim, SimulationDiverged
 from biped_sim.terrain import SLOPE_START_M, TerrainSpec
 from cpg_generator.factory import create_cpg
 from cpg_generator.params import CPG_JOINT_NAMES, load_params_file, preset_path
+from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
 from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
 from cpg_generator.tick import cpg_tick
 from posture_controller import (PostureController, PostureControllerParams,
                                 trunk_angles_from_imu)
+from posture_controller.parameters import NODE_SPECS as CONTROLLER_NODE_SPECS
 
 from gait_tools import metrics
 from gait_tools.robot_timing import LoopTiming, ModelError
 
-# Node parameters that configure the node, not the core (the harness has no topics): the names
-# of each node's NODE_SPECS and use_sim_time (test/test_cpg_node.py and
-# test/test_posture_controller_node.py check them against the nodes).
-CPG_NODE_ONLY = ('mode', 'joint_names', 'stance_force_threshold', 'ready_when_matched',
-                 'use_sim_time')
-CONTROLLER_NODE_ONLY = ('mode', 'joints', 'input_timeout', 'sync_wait_timeout', 'use_sim_time')
+# Node parameters that configure the node, not the core (the harness has no topics): each
+# node's own specs, and use_sim_time.
+CPG_NODE_ONLY = tuple(spec.name for spec in CPG_NODE_SPECS) + ('use_sim_time',)
+CONTROLLER_NODE_ONLY = tuple(spec.name for spec in CONTROLLER_NODE_SPECS) + ('use_sim_time',)
 SIM_KEYS = ('control_period', 'physics_timestep', 'torque_limits', 'initial_pose',
             'fall_height', 'fall_tilt_deg')
 

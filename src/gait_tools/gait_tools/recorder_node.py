@@ -38,14 +38,17 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from gait_tools.bag import GRAPH_TOPICS, BagWriter
 from node_support import parameters as spec_params
 from node_support.executor import run_node
-from node_support.parameters import ParameterError, Spec
+from node_support.parameters import ParameterError
+from node_support.spec import ParameterSpec
 from node_support.readiness import PublisherHandshake, announce_ready
 
 PARAMETER_SPECS = (
-    Spec('output', str, '', '', 'bag folder to create (must not exist)'),
-    Spec('topics', list, list(GRAPH_TOPICS), '', 'topics to record', item=str),
-    Spec('storage', str, 'mcap', '', 'bag storage format', choices=('mcap', 'sqlite3')),
-    Spec('queue_depth', int, 10000, 'messages', 'history depth per subscription', 1, 100000),
+    ParameterSpec('output', str, '', '', 'bag folder to create (must not exist)'),
+    ParameterSpec('topics', list, list(GRAPH_TOPICS), '', 'topics to record', item=str),
+    ParameterSpec('storage', str, 'mcap', '', 'bag storage format',
+                  choices=('mcap', 'sqlite3')),
+    ParameterSpec('queue_depth', int, 10000, 'messages', 'history depth per subscription', 1,
+                  100000),
 )
 
 

@@ -114,3 +114,21 @@ def test_stride_metrics():
     assert metrics.stride_cv(touchdowns[:6]) is None
     jitter = [(t + (0.1 if i % 4 == 0 else 0.0), f) for i, (t, f) in enumerate(touchdowns)]
     assert metrics.stride_cv(jitter) > 0.01
+
+
+def test_a_preset_may_set_every_node_parameter_and_the_loop_runs_as_without_them():
+    """scripts/walk's presets can configure the nodes (mode, joint order, timeouts, ready
+    handshake, use_sim_time); the harness leaves exactly those out and the core is the same."""
+    from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
+    from posture_controller.parameters import NODE_SPECS as CONTROLLER_NODE_SPECS
+    base = load_preset('default')
+    preset = {node: dict(section) for node, section in base.items()}
+    for node, specs in (('cpg_node', CPG_NODE_SPECS),
+                        ('posture_controller_node', CONTROLLER_NODE_SPECS)):
+        preset[node].update({spec.name: spec.default for spec in specs}, use_sim_time=True)
+    runs = [ClosedLoop(p, TerrainSpec()).run(0.2, record=True)['trace'] for p in (base, preset)]
+    assert (runs[0]['positions'] == runs[1]['positions']).all()
+    # and an unknown key is still refused, naming it
+    preset['cpg_node']['not_a_parameter'] = 1.0
+    with pytest.raises(ValueError, match='not_a_parameter'):
+        ClosedLoop(preset, TerrainSpec())

@@ -1,27 +1,13 @@
 """Parameters declared from a spec table: descriptors, start-up validation, live changes."""
-import dataclasses
-
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
 
 from node_support.parameters import ParameterError, declare, describe, on_set_callback
+from node_support.spec import ParameterSpec, check
 
-
-@dataclasses.dataclass
-class Spec:
-    name: str
-    type: type
-    default: object
-    unit: str
-    description: str
-    min: float | None = None
-    max: float | None = None
-    runtime_changeable: bool = True
-
-
-SPECS = [Spec('gain', float, 2.0, 'N m/rad', 'a gain', 0.0, 10.0),
-         Spec('model', str, 'a', '', 'a model', runtime_changeable=False)]
+SPECS = [ParameterSpec('gain', float, 2.0, 'N m/rad', 'a gain', 0.0, 10.0, runtime=True),
+         ParameterSpec('model', str, 'a', '', 'a model', runtime=False)]
 
 
 def validate(name, value):
@@ -77,8 +63,7 @@ def test_live_change_is_validated_and_a_rejected_change_keeps_the_old_value(cont
 
 
 def test_check_names_parameter_value_and_what_is_allowed():
-    from node_support.parameters import Spec, check
-    limit = Spec('limit', float, 1.0, 'm', 'a length', 0.0, 0.3)
+    limit = ParameterSpec('limit', float, 1.0, 'm', 'a length', 0.0, 0.3)
     assert check(limit, 0) == 0.0 and isinstance(check(limit, 0), float)
     for bad, text in ((0.5, "limit=0.5 out of range; allowed: [0.0, 0.3] (m)"),
                       ('abc', "limit='abc' is not a number; allowed: [0.0, 0.3] (m)"),
@@ -87,20 +72,20 @@ def test_check_names_parameter_value_and_what_is_allowed():
         with pytest.raises(ValueError, match=text.replace('[', r'\[').replace('(', r'\(')
                            .replace(')', r'\)').replace(']', r'\]')):
             check(limit, bad)
-    mode = Spec('mode', str, 'sync', '', 'a mode', choices=('sync', 'realtime'))
+    mode = ParameterSpec('mode', str, 'sync', '', 'a mode', choices=('sync', 'realtime'))
     assert check(mode, 'realtime') == 'realtime'
     with pytest.raises(ValueError, match=r"mode=5: allowed: one of \['sync', 'realtime'\]"):
         check(mode, 5)
-    limits = Spec('limits', list, [1.0] * 3, 'N m', 'limits', item=float, length=3)
+    limits = ParameterSpec('limits', list, [1.0] * 3, 'N m', 'limits', item=float, length=3)
     assert check(limits, [1, 2, 3]) == [1.0, 2.0, 3.0]
     for bad, text in ((5.0, 'limits=5.0 is not a list; allowed: a list of 3 numbers'),
                       ([1.0], 'limits=[1.0] has 1 items'),
                       ([1.0, 'x', 2.0], "limits[1]='x' is not a number")):
         with pytest.raises(ValueError, match=text.replace('[', r'\[').replace(']', r'\]')):
             check(limits, bad)
-    pose = Spec('pose', list, [], 'rad', 'pose', item=float, length=2, allow_empty=True)
+    pose = ParameterSpec('pose', list, [], 'rad', 'pose', item=float, length=2, allow_empty=True)
     assert check(pose, []) == [] and check(pose, [0.1, 0.2]) == [0.1, 0.2]
-    topics = Spec('topics', list, ['/a'], '', 'topics', item=str)
+    topics = ParameterSpec('topics', list, ['/a'], '', 'topics', item=str)
     with pytest.raises(ValueError, match="topics=\\[5, 6\\]: 5 is not a string"):
         check(topics, [5, 6])
 

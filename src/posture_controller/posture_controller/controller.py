@@ -189,7 +189,7 @@ class PostureController:
         out-of-range value or a violated cross-constraint; nothing changes then.
         """
         spec = SPECS_BY_NAME.get(name)
-        if spec is not None and not spec.runtime_changeable:
+        if spec is not None and not spec.runtime:
             raise ValueError(f'parameter {name!r} cannot be changed at run time')
         new_params = self._params.replace(**{name: value})
         self._apply_params(new_params)

@@ -13,108 +13,119 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from node_support.joints import JOINT_NAMES
+from node_support.spec import ParameterSpec
+
 _DEG = math.pi / 180.0
 
 
-@dataclasses.dataclass(frozen=True)
-class ParameterSpec:
-    """One parameter: name, type, default, unit, inclusive range and description."""
-
-    name: str
-    type: type
-    default: float
-    unit: str
-    min: float
-    max: float
-    description: str
-    runtime_changeable: bool = True
+def _spec(name, default, unit, lo, hi, description):
+    """A controller parameter (node_support.spec.ParameterSpec): a float, changeable at run
+    time."""
+    return ParameterSpec(name, float, float(default), unit, description, min=float(lo),
+                         max=float(hi), runtime=True)
 
 
 PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
     # Torque generator at hip and knee (eq. 5.4-5.5, Table 5.3).
-    ParameterSpec('hip_kp', float, 300.0, 'N m/rad', 0.0, 10000.0,
-                  'k_ph, hip pitch stiffness towards the CPG target (eq. 5.4)'),
-    ParameterSpec('hip_kd', float, 10.0, 'N m s/rad', 0.0, 1000.0,
-                  'k_dh, hip pitch damping (eq. 5.4)'),
-    ParameterSpec('knee_kp', float, 20.0, 'N m/rad', 0.0, 10000.0,
-                  'k_pk, knee stiffness towards the CPG target (eq. 5.5)'),
-    ParameterSpec('knee_kd', float, 0.5, 'N m s/rad', 0.0, 1000.0,
-                  'k_dk, knee damping (eq. 5.5)'),
+    _spec('hip_kp', 300.0, 'N m/rad', 0.0, 10000.0,
+          'k_ph, hip pitch stiffness towards the CPG target (eq. 5.4)'),
+    _spec('hip_kd', 10.0, 'N m s/rad', 0.0, 1000.0,
+          'k_dh, hip pitch damping (eq. 5.4)'),
+    _spec('knee_kp', 20.0, 'N m/rad', 0.0, 10000.0,
+          'k_pk, knee stiffness towards the CPG target (eq. 5.5)'),
+    _spec('knee_kd', 0.5, 'N m s/rad', 0.0, 1000.0,
+          'k_dk, knee damping (eq. 5.5)'),
     # Posture stabilizer at the ankle (eq. 5.10-5.11, Table 5.3).
-    ParameterSpec('ankle_kp', float, 50.0, 'N m/rad', 0.0, 10000.0,
-                  'k_p1, ankle pitch stiffness towards the level-foot angle (eq. 5.10)'),
-    ParameterSpec('ankle_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
-                  'k_d1, ankle pitch damping (eq. 5.10)'),
-    ParameterSpec('ankle_trunk_kp', float, 25.0, 'N m/rad', 0.0, 10000.0,
-                  'k_p2, stance-ankle torque per rad of trunk pitch (eq. 5.10)'),
-    ParameterSpec('ankle_trunk_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
-                  'k_d2, stance-ankle torque per rad/s of trunk pitch rate (eq. 5.10; '
-                  'Table 5.3 prints it as a second k_d1 = 1)'),
+    _spec('ankle_kp', 50.0, 'N m/rad', 0.0, 10000.0,
+          'k_p1, ankle pitch stiffness towards the level-foot angle (eq. 5.10)'),
+    _spec('ankle_kd', 1.0, 'N m s/rad', 0.0, 1000.0,
+          'k_d1, ankle pitch damping (eq. 5.10)'),
+    _spec('ankle_trunk_kp', 25.0, 'N m/rad', 0.0, 10000.0,
+          'k_p2, stance-ankle torque per rad of trunk pitch (eq. 5.10)'),
+    _spec('ankle_trunk_kd', 1.0, 'N m s/rad', 0.0, 1000.0,
+          'k_d2, stance-ankle torque per rad/s of trunk pitch rate (eq. 5.10; '
+          'Table 5.3 prints it as a second k_d1 = 1)'),
     # Ground-pitch estimate for the ankle target (not in the thesis; 0 = eq. 5.11 verbatim).
-    ParameterSpec('ground_pitch_adaptation', float, 0.0, '1 (per step)', 0.0, 1.0,
-                  'share of the gap between the ground-pitch estimate and the stance foot\'s '
-                  'mean world pitch over a single-support phase that the estimate closes at '
-                  'the end of the phase; the ankle targets put the sole at the estimate. '
-                  '0 keeps the sole level (eq. 5.11), 1 follows the last step'),
-    ParameterSpec('slope_lean_gain', float, 0.0, 'rad/rad', 0.0, 2.0,
-                  'trunk pitch the ankle trunk term holds, per rad of the ground-pitch '
-                  'estimate, leaning into the slope: target -slope_lean_gain * ground_pitch '
-                  '(forward uphill, backward downhill); 0 holds the trunk upright (eq. 5.10)'),
-    ParameterSpec('uphill_hip_flexion_gain', float, 0.0, 'rad/rad', 0.0, 3.0,
-                  'hip target moved towards flexion (thigh forward) per rad of upslope in the '
-                  'ground-pitch estimate: target - gain * max(0, -ground_pitch); 0 keeps the '
-                  'CPG target (eq. 5.6)'),
-    ParameterSpec('uphill_knee_flexion_gain', float, 0.0, 'rad/rad', 0.0, 3.0,
-                  'knee target moved towards flexion per rad of upslope in the ground-pitch '
-                  'estimate: target + gain * max(0, -ground_pitch); 0 keeps the CPG target '
-                  '(eq. 5.7)'),
+    _spec('ground_pitch_adaptation', 0.0, '1 (per step)', 0.0, 1.0,
+          'share of the gap between the ground-pitch estimate and the stance foot\'s '
+          'mean world pitch over a single-support phase that the estimate closes at '
+          'the end of the phase; the ankle targets put the sole at the estimate. '
+          '0 keeps the sole level (eq. 5.11), 1 follows the last step'),
+    _spec('slope_lean_gain', 0.0, 'rad/rad', 0.0, 2.0,
+          'trunk pitch the ankle trunk term holds, per rad of the ground-pitch '
+          'estimate, leaning into the slope: target -slope_lean_gain * ground_pitch '
+          '(forward uphill, backward downhill); 0 holds the trunk upright (eq. 5.10)'),
+    _spec('uphill_hip_flexion_gain', 0.0, 'rad/rad', 0.0, 3.0,
+          'hip target moved towards flexion (thigh forward) per rad of upslope in the '
+          'ground-pitch estimate: target - gain * max(0, -ground_pitch); 0 keeps the '
+          'CPG target (eq. 5.6)'),
+    _spec('uphill_knee_flexion_gain', 0.0, 'rad/rad', 0.0, 3.0,
+          'knee target moved towards flexion per rad of upslope in the ground-pitch '
+          'estimate: target + gain * max(0, -ground_pitch); 0 keeps the CPG target '
+          '(eq. 5.7)'),
     # Heading hold (not in the thesis; 0 = off).
-    ParameterSpec('heading_gain', float, 0.0, 'rad/rad', 0.0, 1.0,
-                  'hip pitch target offset per rad of heading error (trunk yaw minus the yaw '
-                  'of the first control step, wrapped, clamped to 0.5 rad): left +gain * '
-                  'error, right -gain * error, steering back to the heading the robot started '
-                  'with; 0 lets the heading drift (the thesis)'),
+    _spec('heading_gain', 0.0, 'rad/rad', 0.0, 1.0,
+          'hip pitch target offset per rad of heading error (trunk yaw minus the yaw '
+          'of the first control step, wrapped, clamped to 0.5 rad): left +gain * '
+          'error, right -gain * error, steering back to the heading the robot started '
+          'with; 0 lets the heading drift (the thesis)'),
     # Lateral PD (eq. 5.13-5.14, Table 5.3).
-    ParameterSpec('hip_roll_kp', float, 100.0, 'N m/rad', 0.0, 10000.0,
-                  'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
-    ParameterSpec('hip_roll_kd', float, 1.0, 'N m s/rad', 0.0, 1000.0,
-                  'k_dhr, hip roll damping (eq. 5.14)'),
-    ParameterSpec('ankle_roll_kp', float, 200.0, 'N m/rad', 0.0, 10000.0,
-                  'k_par, ankle roll stiffness towards 0 (eq. 5.13)'),
-    ParameterSpec('ankle_roll_kd', float, 2.0, 'N m s/rad', 0.0, 1000.0,
-                  'k_dar, ankle roll damping (eq. 5.13)'),
+    _spec('hip_roll_kp', 100.0, 'N m/rad', 0.0, 10000.0,
+          'k_phr, hip roll stiffness towards 0 (eq. 5.14)'),
+    _spec('hip_roll_kd', 1.0, 'N m s/rad', 0.0, 1000.0,
+          'k_dhr, hip roll damping (eq. 5.14)'),
+    _spec('ankle_roll_kp', 200.0, 'N m/rad', 0.0, 10000.0,
+          'k_par, ankle roll stiffness towards 0 (eq. 5.13)'),
+    _spec('ankle_roll_kd', 2.0, 'N m s/rad', 0.0, 1000.0,
+          'k_dar, ankle roll damping (eq. 5.13)'),
     # Joint limits (section 5.5.5).
-    ParameterSpec('hip_limit', float, 30.0 * _DEG, 'rad', 0.01, 0.5 * math.pi,
-                  'hip pitch targets are clamped to [-hip_limit, hip_limit] '
-                  '(section 5.5.5: 30 deg)'),
-    ParameterSpec('knee_limit', float, 50.0 * _DEG, 'rad', 0.01, 2.6,
-                  'knee targets are clamped to [0, knee_limit] (section 5.5.5: 50 deg)'),
-    ParameterSpec('limit_stiffness', float, 50.0, 'N m/rad', 0.0, 10000.0,
-                  'one-sided spring pushing a hip or knee back once its measured angle is '
-                  'past the limit; 0 disables it (e.g. when the simulator enforces ranges)'),
+    _spec('hip_limit', 30.0 * _DEG, 'rad', 0.01, 0.5 * math.pi,
+          'hip pitch targets are clamped to [-hip_limit, hip_limit] '
+          '(section 5.5.5: 30 deg)'),
+    _spec('knee_limit', 50.0 * _DEG, 'rad', 0.01, 2.6,
+          'knee targets are clamped to [0, knee_limit] (section 5.5.5: 50 deg)'),
+    _spec('limit_stiffness', 50.0, 'N m/rad', 0.0, 10000.0,
+          'one-sided spring pushing a hip or knee back once its measured angle is '
+          'past the limit; 0 disables it (e.g. when the simulator enforces ranges)'),
     # Torque saturation, per joint type, same for both legs.
-    ParameterSpec('hip_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
-                  'saturation of the hip pitch torque'),
-    ParameterSpec('knee_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
-                  'saturation of the knee torque'),
-    ParameterSpec('ankle_torque_limit', float, 5.0, 'N m', 0.0, 1000.0,
-                  'saturation of the ankle pitch torque'),
-    ParameterSpec('hip_roll_torque_limit', float, 10.0, 'N m', 0.0, 1000.0,
-                  'saturation of the hip roll torque'),
-    ParameterSpec('ankle_roll_torque_limit', float, 5.0, 'N m', 0.0, 1000.0,
-                  'saturation of the ankle roll torque'),
+    _spec('hip_torque_limit', 10.0, 'N m', 0.0, 1000.0,
+          'saturation of the hip pitch torque'),
+    _spec('knee_torque_limit', 10.0, 'N m', 0.0, 1000.0,
+          'saturation of the knee torque'),
+    _spec('ankle_torque_limit', 5.0, 'N m', 0.0, 1000.0,
+          'saturation of the ankle pitch torque'),
+    _spec('hip_roll_torque_limit', 10.0, 'N m', 0.0, 1000.0,
+          'saturation of the hip roll torque'),
+    _spec('ankle_roll_torque_limit', 5.0, 'N m', 0.0, 1000.0,
+          'saturation of the ankle roll torque'),
     # Stance detection (hysteresis on the foot normal force; total weight is about 27 N).
-    ParameterSpec('stance_threshold_on', float, 5.0, 'N', 0.0, 1000.0,
-                  'a foot enters stance when its normal force rises above this'),
-    ParameterSpec('stance_threshold_off', float, 2.0, 'N', 0.0, 1000.0,
-                  'a foot leaves stance when its normal force falls below this '
-                  '(must be <= stance_threshold_on)'),
+    _spec('stance_threshold_on', 5.0, 'N', 0.0, 1000.0,
+          'a foot enters stance when its normal force rises above this'),
+    _spec('stance_threshold_off', 2.0, 'N', 0.0, 1000.0,
+          'a foot leaves stance when its normal force falls below this '
+          '(must be <= stance_threshold_on)'),
     # Fallback when inputs are stale, missing or non-finite.
-    ParameterSpec('safe_damping', float, 0.2, 'N m s/rad', 0.0, 10.0,
-                  'joint damping of the safe output (tau = -safe_damping * velocity, '
-                  'saturated)'),
+    _spec('safe_damping', 0.2, 'N m s/rad', 0.0, 10.0,
+          'joint damping of the safe output (tau = -safe_damping * velocity, '
+          'saturated)'),
 )
 """Every parameter of the posture controller, in declaration order."""
+
+NODE_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec('joints', list, list(JOINT_NAMES), '',
+                  'output order of /effort_controller/commands (joint names)', item=str),
+    ParameterSpec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
+                  '(newest inputs)', choices=('sync', 'realtime')),
+    ParameterSpec('input_timeout', float, 0.05, 's', 'realtime mode: inputs older than '
+                  'this give the safe output (sim time)', 0.001, 60.0),
+    ParameterSpec('sync_wait_timeout', float, 1.0, 's', 'sync mode: wait this long for '
+                  'the rest of a tick before answering with the safe output (wall clock)',
+                  0.001, 60.0),
+)
+"""posture_controller_node's own parameters (the control law's are PARAMETER_SPECS): pure,
+so the in-process harness (gait_tools.harness) leaves out exactly these without importing the
+node."""
 
 SPECS_BY_NAME: Mapping[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER_SPECS}
 """``PARAMETER_SPECS`` indexed by name."""

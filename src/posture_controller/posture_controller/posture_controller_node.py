@@ -42,22 +42,11 @@ from node_support.throttle import ThrottledLog
 from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, JointIndexCache,
                                 PostureController, PostureControllerParams,
                                 trunk_angles_from_imu, validate_parameter)
+from posture_controller.parameters import NODE_SPECS
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 
-#: The node's own parameters (the control law's are posture_controller.PARAMETER_SPECS).
-NODE_SPECS = (
-    spec_params.Spec('joints', list, list(JOINT_NAMES), '',
-                     'output order of /effort_controller/commands (joint names)', item=str),
-    spec_params.Spec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
-                     '(newest inputs)', choices=('sync', 'realtime')),
-    spec_params.Spec('input_timeout', float, 0.05, 's', 'realtime mode: inputs older than '
-                     'this give the safe output (sim time)', 0.001, 60.0),
-    spec_params.Spec('sync_wait_timeout', float, 1.0, 's', 'sync mode: wait this long for '
-                     'the rest of a tick before answering with the safe output (wall clock)',
-                     0.001, 60.0),
-)
 
 
 class PostureControllerNode(Node):

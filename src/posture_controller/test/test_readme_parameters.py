@@ -21,7 +21,7 @@ def test_each_row_matches_its_spec(name):
     spec = SPECS[name]
     _, kind, default, unit, span, runtime, _ = table_rows(README, HEADER)[name]
     assert kind == 'double'
-    assert runtime == ('yes' if spec.runtime_changeable else 'no')
+    assert runtime == ('yes' if spec.runtime else 'no')
     assert number(default) == pytest.approx(spec.default)
     assert unit == spec.unit
     assert bounds(span) == pytest.approx((spec.min, spec.max))
