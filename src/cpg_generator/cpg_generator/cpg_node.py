@@ -32,7 +32,6 @@ can be changed while running (`ros2 param set`), the others need a restart (use 
 """
 from __future__ import annotations
 
-import math
 import sys
 
 from geometry_msgs.msg import WrenchStamped
@@ -46,6 +45,7 @@ from cpg_generator.params import (NODE_SPECS, PARAMETER_SPECS, parameter_names,
 from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
+from node_support.messages import WRENCH_TOPICS, non_finite, wrench_problem
 from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.readiness import announce_ready, parse_topic_counts, writers_matched
@@ -53,7 +53,6 @@ from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
 
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
-WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 
 OWN_TOPICS = ('/cpg/joint_targets', '/cpg/state')
 
@@ -170,22 +169,18 @@ class CpgNode(Node):
             self._index_names = names
         angles = [msg.position[i] for i in self._index]
         rates = [msg.velocity[i] for i in self._index]
-        for field, values in (('position', angles), ('velocity', rates)):
-            for joint, value in zip(self.joint_names, values):
-                if not math.isfinite(value):
-                    raise ValueError(f'/joint_states {field}[{joint}]={value} is not finite')
+        problem = (non_finite('/joint_states', 'position', self.joint_names, angles)
+                   or non_finite('/joint_states', 'velocity', self.joint_names, rates))
+        if problem:
+            raise ValueError(problem)
         return angles, rates
 
     def _wrench_force(self, inputs: dict, name: str) -> float:
         """The normal force of one foot wrench; ValueError naming a non-finite field."""
         wrench = inputs[name].wrench
-        for part in ('force', 'torque'):
-            vector = getattr(wrench, part)
-            for axis in 'xyz':
-                value = getattr(vector, axis)
-                if not math.isfinite(value):
-                    raise ValueError(f'{WRENCH_TOPICS[name]} wrench.{part}.{axis}={value} is '
-                                     'not finite')
+        problem = wrench_problem(WRENCH_TOPICS[name], wrench)
+        if problem:
+            raise ValueError(problem)
         return wrench.force.z
 
     def _update(self, inputs: dict) -> None:

@@ -24,7 +24,6 @@ stalls are warned about (throttled); no NaN ever reaches the command.
 """
 from __future__ import annotations
 
-import math
 import sys
 import time
 
@@ -35,6 +34,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
+from node_support.messages import WRENCH_TOPICS, non_finite, wrench_problem
 from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
@@ -45,7 +45,6 @@ from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PARAMETER_SPECS, J
 from posture_controller.parameters import NODE_SPECS
 
 INPUTS = ('joint_states', 'targets', 'imu', 'left_wrench', 'right_wrench')
-WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 
 
 
@@ -185,22 +184,11 @@ class PostureControllerNode(Node):
         self._velocities[:] = np.take(msg.velocity, index)
         return True
 
-    def _non_finite(self, topic: str, field: str, names, values) -> str | None:
-        """'<topic> <field>[<joint>]=nan is not finite' for the first bad value, or None."""
-        for name, value in zip(names, values):
-            if not math.isfinite(value):
-                return f'{topic} {field}[{name}]={value} is not finite'
-        return None
-
     def _wrench_problem(self, inputs: dict) -> str | None:
         for name, topic in WRENCH_TOPICS.items():
-            wrench = inputs[name].wrench
-            for part in ('force', 'torque'):
-                vector = getattr(wrench, part)
-                for axis in 'xyz':
-                    value = getattr(vector, axis)
-                    if not math.isfinite(value):
-                        return f'{topic} wrench.{part}.{axis}={value} is not finite'
+            problem = wrench_problem(topic, inputs[name].wrench)
+            if problem:
+                return problem
         return None
 
     def _answer(self, inputs: dict) -> None:
@@ -209,8 +197,8 @@ class PostureControllerNode(Node):
         if not self._read_joint_state(joint_state):
             self._publish_torques(self.controller.safe_output(None))
             return
-        problem = (self._non_finite('/joint_states', 'position', JOINT_NAMES, self._positions)
-                   or self._non_finite('/joint_states', 'velocity', JOINT_NAMES,
+        problem = (non_finite('/joint_states', 'position', JOINT_NAMES, self._positions)
+                   or non_finite('/joint_states', 'velocity', JOINT_NAMES,
                                        self._velocities))
         if problem:
             self._reject('state', problem)
@@ -225,7 +213,7 @@ class PostureControllerNode(Node):
         except ValueError as exc:
             self._reject('targets', f'/cpg/joint_targets: {exc}')
             return
-        problem = self._non_finite('/cpg/joint_targets', 'position', CPG_JOINT_NAMES,
+        problem = non_finite('/cpg/joint_targets', 'position', CPG_JOINT_NAMES,
                                    self._targets)
         if problem:
             self._reject('target_values', problem)
