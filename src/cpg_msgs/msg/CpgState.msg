@@ -8,7 +8,8 @@
 # Every per-oscillator array has the length of oscillator_names, in that order. With the
 # thesis CPG that is 4: the oscillators driving l_hip_pitch, l_knee, r_hip_pitch, r_knee.
 #
-# Neural quantities are dimensionless, as in the thesis; only `output` is a joint angle.
+# Neural quantities are in rad, as the parameters' tonic input u0 is: eq. 5.6-5.7 read
+# y_e - y_f as a joint angle; `output` is the joint target after the output gain and offset.
 # For model "matsuoka" the fields are the Matsuoka neuron variables of eq. 5.1-5.3.
 # For model "van_der_pol" (thesis appendix A) there is one oscillator state x per joint:
 # u_extensor = x, v_extensor = dx/dt [1/s], y_extensor = x (before mapping to the joint
