@@ -117,7 +117,7 @@ def test_help_shows_usage_and_every_option(ros_env):
     assert result.stdout.startswith('usage: scripts/walk')
     for option in ('--terrain', '--slope-deg', '--transition-m', '--roughness', '--seed',
                    '--duration', '--preset', '--mode', '--control-period',
-                   '--command-delay-periods', '--out', '--no-report', '--no-bag'):
+                   '--command-delay-periods', '--out', '--no-report', '--no-video', '--no-bag'):
         assert option in result.stdout
     assert 'set -euo' not in result.stdout   # the script's source is not usage
 
@@ -133,7 +133,7 @@ def test_the_options_reach_the_shell_as_assignments():
     values = dict(line.split('=', 1) for line in buffer.getvalue().splitlines())
     assert set(values) == {'terrain', 'slope_deg', 'transition_m', 'roughness', 'seed',
                            'duration', 'preset', 'preset_file', 'mode', 'control_period',
-                           'command_delay_periods', 'out', 'report', 'bag', 'composed'}
+                           'command_delay_periods', 'out', 'report', 'video', 'bag', 'composed'}
     assert values['slope_deg'] == '-5.0' and values['roughness'] == '0.0'
     assert values['composed'] == '0'
     assert values['out'].startswith('/tmp/walk-options-test/')

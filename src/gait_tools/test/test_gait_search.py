@@ -15,6 +15,7 @@ from biped_sim.terrain import TerrainSpec
 from cpg_generator.analysis import frequency_hz, run_isolated
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.factory import create_cpg
+from cpg_generator.params import PARAMETER_SPECS
 from cpg_generator.rhythm import NotOscillating
 from gait_tools import gait_eval, gait_search
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, history_path, preset_text,
@@ -316,8 +317,9 @@ def test_the_search_point_of_a_preset_maps_back_to_the_preset():
     point = search_point_from_preset(preset)
     cpg_values, _ = cpg_from_search_point(point)
     for name, value in cpg_values.items():
-        if isinstance(value, float):
-            assert value == pytest.approx(preset['cpg_node'][name], rel=1e-6), name
+        if isinstance(value, float):   # a key the preset lacks has the CPG's default
+            expected = preset['cpg_node'].get(name, PARAMETER_SPECS[name].default)
+            assert value == pytest.approx(expected, rel=1e-6), name
     for name, value in preset_overrides(point)['posture_controller_node'].items():
         assert value == pytest.approx(preset['posture_controller_node'][name]), name
 
