@@ -224,15 +224,23 @@ def _mark_segments(ax, marks):
                     va='top', fontsize=8, color='grey')
 
 
-def fig_velocity(a, summary, path, window_s=0.5, marks=()):
+def fig_velocity(a, summary, path, window_s=0.5, marks=(), along_slope=False):
+    """The trunk's forward velocity over a `window_s` window (Fig. 5.17); `along_slope`: along
+    the ground's incline (the x-z path of the trunk), as Fig. 5.17 shows it on the slopes."""
     t, x = a['t'], a['trunk_x']
     fig, ax = plt.subplots(figsize=(9, 3.5))
     _mark_segments(ax, marks)
     if t.size > 2:
         dt = float(np.median(np.diff(t)))
         k = max(1, int(round(window_s / dt)))
-        v = (x[k:] - x[:-k]) / (t[k:] - t[:-k])
-        ax.plot(t[k:] - window_s / 2, v, lw=1, label=f'trunk x velocity ({window_s} s window)')
+        dx = x[k:] - x[:-k]
+        if along_slope:
+            z = a['trunk_position'][:, 2]
+            dx = np.sign(dx) * np.hypot(dx, z[k:] - z[:-k])
+        v = dx / (t[k:] - t[:-k])
+        what = 'along the slope' if along_slope else 'x'
+        ax.plot(t[k:] - window_s / 2, v, lw=1,
+                label=f'trunk velocity {what} ({window_s} s window)')
     ax.axhline(summary['mean_speed_mps'], color='k', ls=':', label='mean')
     ax.set_xlabel('time [s]')
     ax.set_ylabel('forward velocity [m/s]')
@@ -360,7 +368,8 @@ def write_series_report(s: WalkSeries, bag: Path, out: Path, terrain: TerrainSpe
     fig_joint_panels(a, 'position', 'angle [rad]', 'angle', out / 'joint_angles.png')
     fig_phase(a, out / 'hip_phase_portraits.png')
     marks = segment_times(a, terrain)
-    fig_velocity(a, summary, out / 'body_velocity.png', marks=marks)
+    fig_velocity(a, summary, out / 'body_velocity.png', marks=marks,
+                 along_slope=terrain.kind in ('slope', 'slope_down_up'))
     fig_frequency(a, out / 'cpg_frequency.png', marks=marks)
     fig_sticks(a, terrain, out / 'stick_diagram.png')
     extra = []
