@@ -144,10 +144,6 @@ def render(trajectory: Trajectory, terrain: TerrainSpec, out: Path,
     return len(rows)
 
 
-def _terrain_dict(terrain: TerrainSpec) -> dict:
-    return dataclasses.asdict(terrain)
-
-
 def write_video(trajectory: Trajectory, terrain: TerrainSpec, out: Path,
                 fps: float = VIDEO_FPS) -> VideoResult:
     """Write `trajectory` replayed on `terrain` as the MP4 `out`, in a child process per
@@ -164,7 +160,7 @@ def write_video(trajectory: Trajectory, terrain: TerrainSpec, out: Path,
         partial = out.with_name(out.name + '.part.mp4')
         for backend in backends:
             command = [sys.executable, '-m', 'gait_tools.video', str(samples), str(partial),
-                       '--terrain', json.dumps(_terrain_dict(terrain)), '--fps', f'{fps:g}']
+                       '--terrain', json.dumps(dataclasses.asdict(terrain)), '--fps', f'{fps:g}']
             env = dict(os.environ, MUJOCO_GL=backend)
             start = time.perf_counter()
             try:
