@@ -184,8 +184,11 @@ def fig_neural(s: WalkSeries, t_end, path):
                     label='joint target, gain (y_e - y_f) + offset [rad]')
             ax.set_title(f'oscillator {CPG_JOINT_NAMES[i]}', fontsize=10)
             ax.grid(alpha=0.3)
-            ax.legend(loc='upper right', fontsize=7)
-    fig.tight_layout()
+    # one legend above the panels: one per panel covered the data
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc='upper center', ncol=len(labels), fontsize=8,
+               frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
