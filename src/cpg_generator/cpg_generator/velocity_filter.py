@@ -30,9 +30,9 @@ class VelocityFilter:
 
     def update(self, dt: float, d0: float, d1: float, d2: float, d3: float):
         """The filtered velocities after a step of `dt` [s] with these inputs [rad/s]."""
-        y = self._y
         if self.time_constant_s <= 0.0:
             return d0, d1, d2, d3
+        y = self._y
         if y is None:
             self._y = [d0, d1, d2, d3]
             return d0, d1, d2, d3

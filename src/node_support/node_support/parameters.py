@@ -22,7 +22,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 SetParametersResult)
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
-from node_support.spec import ParameterSpec, allowed, check  # noqa: F401 (re-exported)
+from node_support.spec import allowed, check
 
 Validator = Callable[[str, Any], Any]
 
