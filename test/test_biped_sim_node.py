@@ -203,20 +203,3 @@ def test_realtime_mode_reports_the_command_latency(spawn, ros_node):
     p50, p99, count = float(match.group(1)), float(match.group(2)), int(match.group(3))
     assert 0.0 < p50 <= p99 < 1000.0
     assert count > 100
-
-
-def test_the_odometry_twist_is_in_the_trunk_frame():
-    """nav_msgs/Odometry's twist is in the child frame: a trunk yawed +90 deg moving along world
-    +x moves along its own -y; one pitched +90 deg about y sees world +x as its +z."""
-    import math
-
-    import numpy as np
-
-    from biped_sim.biped_sim_node import _to_body
-    s = math.sqrt(0.5)
-    yawed = np.array([0.0, 0.0, s, s])      # x, y, z, w
-    pitched = np.array([0.0, s, 0.0, s])
-    assert np.allclose(_to_body(yawed, np.array([1.0, 0.0, 0.0])), [0.0, -1.0, 0.0])
-    assert np.allclose(_to_body(pitched, np.array([1.0, 0.0, 0.0])), [0.0, 0.0, 1.0])
-    assert np.allclose(_to_body(np.array([0.0, 0.0, 0.0, 1.0]), np.array([1.0, 2.0, 3.0])),
-                       [1.0, 2.0, 3.0])

@@ -49,12 +49,10 @@ non-finite value is ever published.
 """
 from __future__ import annotations
 
-import collections
 import math
 import sys
 import time
 
-import mujoco
 import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
@@ -70,6 +68,7 @@ from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
                                  DEFAULT_TORQUE_LIMITS, PHYSICS_TIMESTEP_S, BipedSim,
                                  SimulationDiverged)
 from biped_sim.model import JOINT_NAMES
+from biped_sim.pacing import RealtimePacer
 from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
@@ -80,10 +79,6 @@ from node_support.readiness import (PublisherHandshake, parse_topic_counts,
                                     writers_matched)
 from node_support.throttle import ThrottledLog
 
-
-#: How many command latencies a realtime run keeps for its p50/p99 (the newest; about 8 min
-#: at 5 ms, bounded so a long run does not grow without end).
-COMMAND_LATENCY_SAMPLES = 100_000
 
 PARAMETER_SPECS = (
     ParameterSpec('mode', str, 'sync', '', 'sync: step when the command answering the last state '
@@ -230,17 +225,9 @@ class BipedSimNode(Node):
             self, {t: (subscribed[t], 1) for t, _ in self._wait_for if t in subscribed})
 
         self.create_timer(0.02, self._watchdog)
-        if self.mode == 'realtime':
-            self._steps_done = 0
-            # control periods (steps) so far, and those whose command was not fresh: no
-            # command arrived between the previous state's publication and the step (a real
-            # robot would act on a stale command), or the step itself ran behind the wall
-            # clock (the timer fired late and caught up): totals for the run, and the totals
-            # at the last 5 s report
-            self._missed = [0, 0, 0]            # periods, stale, behind
-            # the newest COMMAND_LATENCY_SAMPLES latencies [s] (bounded for long runs)
-            self._command_latencies = collections.deque(maxlen=COMMAND_LATENCY_SAMPLES)
-            self._missed_at_report = [0, 0, 0]
+        # realtime mode: the wall-clock schedule and its stale-period and latency counts
+        self._pacer = RealtimePacer(p['control_period']) if self.mode == 'realtime' else None
+        if self._pacer is not None:
             self.create_timer(p['control_period'], self._realtime_tick)
         self.get_logger().info(
             f"mode={self.mode} terrain={terrain} control_period={p['control_period']} s "
@@ -312,8 +299,7 @@ class BipedSimNode(Node):
         (pose.orientation.x, pose.orientation.y, pose.orientation.z,
          pose.orientation.w) = sim.trunk_orientation.tolist()
         # nav_msgs/Odometry: the twist is in the child frame (the trunk).
-        lin, ang = _to_body(sim.trunk_orientation, sim.trunk_linear_velocity), \
-            _to_body(sim.trunk_orientation, sim.trunk_angular_velocity)
+        lin, ang = sim.trunk_twist()
         twist = odom.twist.twist
         twist.linear.x, twist.linear.y, twist.linear.z = lin
         twist.angular.x, twist.angular.y, twist.angular.z = ang
@@ -376,7 +362,7 @@ class BipedSimNode(Node):
                 f'{self.monitor.distance:.3f} m, {len(self.monitor.touchdowns)} touchdowns, '
                 f'fallen={self.monitor.fallen}; {sim_s:.3f} s of sim time in {wall:.3f} s of '
                 f'wall time since stepping began (real-time factor {sim_s / wall:.3f})'
-                + (f'; {self._missed_text(total=True)}' if self.mode == 'realtime' else ''))
+                + (f'; {self._pacer.report(total=True)}' if self._pacer else ''))
             self.done = True
             return
         self._publish_state()
@@ -404,7 +390,7 @@ class BipedSimNode(Node):
             since = now - self._last_publish_wall if self._started else 0.0
             self._link.send(self.sim.time_ns + int(since * 1e9), values)
             if self._started and since < 1.0:
-                self._command_latencies.append(since)
+                self._pacer.command_latency(since)
         self._last_command_wall = now
         if self.mode == 'sync' and self._started and not self._paused and not self.done:
             self._step()
@@ -417,10 +403,12 @@ class BipedSimNode(Node):
             if self._connected():
                 self._started = True
                 self._handshake.close()
-                self._wall_start = time.monotonic()
-                self._rtf_wall, self._rtf_sim = self._wall_start, self.now_ns
-                self._began_wall, self._began_ns = self._wall_start, self.now_ns
-                self._last_command_wall = self._wall_start  # the timeout counts from here
+                now = time.monotonic()
+                if self._pacer:
+                    self._pacer.start(now)
+                self._rtf_wall, self._rtf_sim = now, self.now_ns
+                self._began_wall, self._began_ns = now, self.now_ns
+                self._last_command_wall = now  # the timeout counts from here
                 self.get_logger().info(f'graph ready; stepping ({self.mode} mode)')
                 self._publish_state()
             return
@@ -443,48 +431,24 @@ class BipedSimNode(Node):
     def _realtime_tick(self) -> None:
         if self.done or self._paused or not self._started:
             return
-        due = int((time.monotonic() - self._wall_start) / self.p['control_period'])
-        behind = due - self._steps_done
-        if behind > 100:  # far behind (e.g. after a pause): do not try to catch up
-            self._steps_done = due - 1
-            behind = 1
-        for k in range(max(0, behind)):
+        pacer = self._pacer
+        for k in range(pacer.due(time.monotonic())):
             if time.monotonic() - self._last_command_wall > self.command_timeout:
                 if self._have_command:
                     self._log.warning('timeout', f'no command for more than '
                                       f'{self.command_timeout} s; applying zero torque')
                 self._torques[:] = 0.0
                 self._link.send(self.sim.time_ns, self._torques)
-            missed = self._missed
-            missed[0] += 1
-            missed[1] += self._last_command_wall < self._last_publish_wall
-            missed[2] += k > 0
+            pacer.stepped(stale=self._last_command_wall < self._last_publish_wall, late=k > 0)
             self._step()
-            self._steps_done += 1
             if self.done:
                 return
         now = time.monotonic()
         if now - self._rtf_wall >= 5.0:
             rtf = (self.now_ns - self._rtf_sim) * 1e-9 / (now - self._rtf_wall)
             self.get_logger().info(f'real-time factor {rtf:.3f} over the last '
-                                   f'{now - self._rtf_wall:.1f} s; {self._missed_text()}')
+                                   f'{now - self._rtf_wall:.1f} s; {pacer.report()}')
             self._rtf_wall, self._rtf_sim = now, self.now_ns
-            self._missed_at_report = list(self._missed)
-
-    def _missed_text(self, total: bool = False) -> str:
-        """Realtime mode: how many control periods went without a fresh command (since the
-        last 5 s report, or in the whole run)."""
-        periods, stale, behind = (self._missed if total else
-                                  (a - b for a, b in zip(self._missed, self._missed_at_report)))
-        share = 100.0 * stale / max(1, periods)
-        text = (f'{stale} of {periods} control periods ({share:.2f} %) stepped without a fresh '
-                f'command ({behind} stepped late, catching up)')
-        if total and self._command_latencies:
-            p50, p99 = np.percentile(self._command_latencies, [50, 99]) * 1e3
-            text += (f'; command latency (state published to command received) p50 '
-                     f'{p50:.2f} ms, p99 {p99:.2f} ms over {len(self._command_latencies)} '
-                     'commands')
-        return text
 
     # ------------------------------------------------------------------ services
     def _reset_robot(self) -> None:
@@ -505,8 +469,8 @@ class BipedSimNode(Node):
 
     def _on_pause(self, request, response):
         self._paused = bool(request.data)
-        if not self._paused and self.mode == 'realtime' and self._started:
-            self._wall_start = time.monotonic() - self._steps_done * self.p['control_period']
+        if not self._paused and self._pacer and self._started:
+            self._pacer.start(time.monotonic())
         response.success = True
         response.message = 'paused' if self._paused else 'running'
         if not self._paused and self.mode == 'sync' and self._started:
@@ -531,15 +495,6 @@ class BipedSimNode(Node):
             self.create_timer(1 / 30, self._viewer.sync)
         except Exception as exc:  # noqa: BLE001 - no display, no GL: run headless
             self.get_logger().warning(f'viewer unavailable ({exc}); running headless')
-
-
-def _to_body(quat_xyzw: np.ndarray, vector: np.ndarray) -> list[float]:
-    """`vector` (world frame) expressed in the frame of orientation `quat_xyzw` (ROS order):
-    rotated by the conjugate quaternion (MuJoCo's w, x, y, z order)."""
-    x, y, z, w = quat_xyzw.tolist()
-    body = np.empty(3)
-    mujoco.mju_rotVecQuat(body, np.asarray(vector, dtype=float), np.array([w, -x, -y, -z]))
-    return body.tolist()
 
 
 def main(args=None) -> int:

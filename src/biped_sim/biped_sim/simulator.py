@@ -365,6 +365,19 @@ class BipedSim:
         self.ground.foot_wrench(0, self._left_wrench_out)
         self.ground.foot_wrench(1, self._right_wrench_out)
 
+    def trunk_twist(self) -> tuple[list[float], list[float]]:
+        """The trunk's linear [m/s] and angular [rad/s] velocity in the trunk's own frame (as
+        nav_msgs/Odometry's twist, given in the child frame): the world-frame vectors rotated
+        by the conjugate of the trunk's orientation."""
+        w, x, y, z = self._trunk_quat_wxyz.tolist()
+        conjugate = np.array([w, -x, -y, -z])
+        linear, angular = np.empty(3), np.empty(3)
+        mujoco.mju_rotVecQuat(linear, np.asarray(self.trunk_linear_velocity, dtype=float),
+                              conjugate)
+        mujoco.mju_rotVecQuat(angular, np.asarray(self.trunk_angular_velocity, dtype=float),
+                              conjugate)
+        return linear.tolist(), angular.tolist()
+
     def state_is_finite(self):
         """True when qpos and qvel are all finite (``step`` raises SimulationDiverged else)."""
         return bool(np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all())

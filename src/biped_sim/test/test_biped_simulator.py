@@ -362,3 +362,17 @@ def test_write_mjcf_loads_in_plain_mujoco(tmp_path):
     model = mujoco.MjModel.from_xml_path(str(path))
     np.testing.assert_allclose(model.hfield_data, sim.model.hfield_data, atol=1e-5)
     assert mujoco.mj_getTotalmass(model) == pytest.approx(MASS)
+
+
+def test_the_trunk_twist_is_in_the_trunk_frame():
+    """nav_msgs/Odometry's twist is in the child frame: a trunk yawed +90 deg moving along world
+    +x moves along its own -y; one pitched +90 deg about y sees world +x as its +z."""
+    sim = BipedSim()
+    s = math.sqrt(0.5)
+    for quat_wxyz, expected in (([s, 0.0, 0.0, s], [0.0, -1.0, 0.0]),
+                                ([s, 0.0, s, 0.0], [0.0, 0.0, 1.0]),
+                                ([1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0])):
+        sim.data.qpos[3:7] = quat_wxyz
+        sim.data.qvel[0:3] = [1.0, 0.0, 0.0]
+        linear, _ = sim.trunk_twist()
+        assert np.allclose(linear, expected)
