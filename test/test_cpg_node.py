@@ -2,51 +2,24 @@
 parameter changes validated."""
 import math
 
-from geometry_msgs.msg import WrenchStamped
+from drivers import MS, CpgDriver, stamp_ns
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
-from ros_helpers import get_parameter, set_parameters, spin_until, wait_for_subscribers
+from ros_helpers import get_parameter, set_parameters, spin_until
 from sensor_msgs.msg import JointState
 
 from cpg_msgs.msg import CpgState
+from node_support.joints import CPG_JOINT_NAMES
 
 NODE = ['scripts/run', 'cpg_generator', 'cpg_node']
-JOINTS = ['l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee']
-
-
-class Driver:
-    def __init__(self, node):
-        qos = QoSProfile(depth=100)
-        self.node = node
-        self.joints = node.create_publisher(JointState, '/joint_states', qos)
-        self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
-        self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
-        self.states, self.targets = [], []
-        node.create_subscription(CpgState, '/cpg/state', self.states.append, qos)
-        node.create_subscription(JointState, '/cpg/joint_targets', self.targets.append, qos)
-        assert wait_for_subscribers(node, [self.joints, self.left, self.right])
-        assert spin_until(node, lambda: node.count_publishers('/cpg/state') > 0
-                          and node.count_publishers('/cpg/joint_targets') > 0)
-
-    def tick(self, t_ns, left_force=20.0, right_force=0.0):
-        sec, nsec = divmod(t_ns, 1_000_000_000)
-        js = JointState(name=JOINTS + ['l_ankle_pitch'], position=[0.1, 0.2, -0.1, 0.2, 0.0],
-                        velocity=[0.0] * 5)
-        left, right = WrenchStamped(), WrenchStamped()
-        left.wrench.force.z, right.wrench.force.z = left_force, right_force
-        for m in (js, left, right):
-            m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
-        self.left.publish(left)
-        self.right.publish(right)
-        self.joints.publish(js)
+JOINTS = list(CPG_JOINT_NAMES)
 
 
 def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
     spawn(NODE + ['--ros-args', '-p', 'w_extensor_flexor:=2.6'])
-    driver = Driver(ros_node)
+    driver = CpgDriver(ros_node)
     for k in range(50):  # one tick in flight at a time, as the simulator does in sync mode
-        driver.tick(k * 1_000_000)
-        assert spin_until(ros_node, lambda: len(driver.states) > k and len(driver.targets) > k)
+        driver.tick(k * MS, forces=(20.0, 0.0))
     spin_until(ros_node, lambda: False, timeout=0.3)
     assert len(driver.states) == 50 and len(driver.targets) == 50
     last = driver.states[-1]
@@ -60,19 +33,17 @@ def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
     assert last.tonic_input == 5.0
     # the neural state moved (the first update does not integrate, the rest do)
     assert list(driver.states[0].u_extensor) != list(last.u_extensor)
-    stamps = [m.header.stamp.nanosec for m in driver.targets]
-    assert stamps == [k * 1_000_000 for k in range(50)]
+    assert [stamp_ns(m) for m in driver.targets] == [k * MS for k in range(50)]
     assert list(driver.targets[-1].name) == JOINTS
     assert list(driver.targets[-1].position) == list(last.output)
 
 
 def test_live_tonic_input_change_and_rejection(spawn, ros_node):
     spawn(NODE)
-    driver = Driver(ros_node)
+    driver = CpgDriver(ros_node)
     ok = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=6.0)])
     assert ok[0].successful
     driver.tick(0)
-    assert spin_until(ros_node, lambda: driver.states)
     assert driver.states[-1].tonic_input == 6.0
     bad = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=-1.0)])
     assert not bad[0].successful and 'tonic_input' in bad[0].reason
@@ -103,31 +74,28 @@ def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
     # run of 100 consecutive stamps); how many answers the skipping gives depends on the
     # executor's speed (about 100 with the EventsExecutor).
     spawn(NODE + ['--ros-args', '-p', 'mode:=realtime'])
-    driver = Driver(ros_node)
+    driver = CpgDriver(ros_node)
     for _ in range(50):   # the wrenches first; realtime pairs a joint state with the newest
-        driver.tick(0)
+        driver.send(0)
         if spin_until(ros_node, lambda: len(driver.targets) >= 1, timeout=0.2):
             break
     assert driver.targets, 'no answer to a whole tick'
-    driver.targets.clear()
+    spin_until(ros_node, lambda: False, timeout=0.2)
+    before = len(driver.targets)
     burst = 1000
     for k in range(1, burst + 1):
         js = JointState(name=JOINTS, position=[0.1, 0.2, -0.1, 0.2], velocity=[0.0] * 4)
-        js.header.stamp.sec, js.header.stamp.nanosec = divmod(k * 1_000_000, 1_000_000_000)
+        js.header.stamp.sec, js.header.stamp.nanosec = divmod(k * MS, 1_000_000_000)
         driver.joints.publish(js)
-
-    def stamp(msg):
-        return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-    assert spin_until(ros_node, lambda: driver.targets and
-                      stamp(driver.targets[-1]) == burst * 1_000_000,
+    assert spin_until(ros_node, lambda: stamp_ns(driver.targets[-1]) == burst * MS,
                       timeout=30.0)
     spin_until(ros_node, lambda: False, timeout=0.5)
-    answers = [stamp(m) for m in driver.targets if stamp(m) > 0]
+    answers = [stamp_ns(m) for m in driver.targets[before:] if stamp_ns(m) > 0]
     assert answers == sorted(answers)
     assert len(answers) < burst // 2, f'{len(answers)} answers to a burst of {burst}'
     consecutive = longest = 0
     for a, b in zip(answers, answers[1:]):
-        consecutive = consecutive + 1 if b - a == 1_000_000 else 0
+        consecutive = consecutive + 1 if b - a == MS else 0
         longest = max(longest, consecutive)
     assert longest < 20, f'{longest + 1} consecutive states answered one by one: a backlog'
 

@@ -5,73 +5,27 @@ import random
 import subprocess
 
 import pytest
-from ros_helpers import set_parameters, spin_until, wait_for_subscribers
-from geometry_msgs.msg import WrenchStamped
+from drivers import MS, PITCH, PITCH_RATE, ControllerDriver, pitch_quaternion
+from ros_helpers import set_parameters, spin_until
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile
-from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Float64MultiArray
 
-from posture_controller import (CPG_JOINT_NAMES, JOINT_NAMES, PostureController,
+from posture_controller import (JOINT_NAMES, PostureController,
                                 trunk_pitch_from_quaternion, trunk_pitch_rate_from_gyro)
 
 NODE = ['scripts/run', 'posture_controller', 'posture_controller_node']
 
 
-class Driver:
-    """Publishes one tick of inputs with a common stamp and collects the commands."""
-
-    def __init__(self, node):
-        self.node = node
-        qos = QoSProfile(depth=10)
-        self.joints = node.create_publisher(JointState, '/joint_states', qos)
-        self.targets = node.create_publisher(JointState, '/cpg/joint_targets', qos)
-        self.imu = node.create_publisher(Imu, '/imu', qos)
-        self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
-        self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
-        self.commands = []
-        node.create_subscription(Float64MultiArray, '/effort_controller/commands',
-                                 lambda m: self.commands.append(list(m.data)), qos)
-        publishers = [self.joints, self.targets, self.imu, self.left, self.right]
-        assert wait_for_subscribers(node, publishers), 'controller did not subscribe'
-        assert spin_until(node, lambda: self.joints.get_subscription_count() > 0)
-
-    def tick(self, t_ns, names, positions, velocities, targets, pitch=0.05, forces=(20, 5),
-             imu_quat=None):
-        sec, nsec = divmod(t_ns, 1_000_000_000)
-        for pub, msg in self._messages(sec, nsec, names, positions, velocities, targets,
-                                       pitch, forces, imu_quat):
-            pub.publish(msg)
-
-    def _messages(self, sec, nsec, names, positions, velocities, targets, pitch, forces,
-                  imu_quat):
-        t = JointState(name=list(CPG_JOINT_NAMES), position=list(targets))
-        imu = Imu()
-        if imu_quat is None:
-            imu.orientation.y, imu.orientation.w = math.sin(pitch / 2), math.cos(pitch / 2)
-        else:
-            imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w = \
-                imu_quat
-        imu.angular_velocity.y = 0.1
-        left, right = WrenchStamped(), WrenchStamped()
-        left.wrench.force.z, right.wrench.force.z = float(forces[0]), float(forces[1])
-        js = JointState(name=list(names), position=list(positions), velocity=list(velocities))
-        for m in (t, imu, left, right, js):
-            m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
-        return [(self.targets, t), (self.imu, imu), (self.left, left), (self.right, right),
-                (self.joints, js)]
-
-    def wait_commands(self, n, timeout=20.0):
-        return spin_until(self.node, lambda: len(self.commands) >= n, timeout)
+FORCES = (20.0, 5.0)
 
 
-def reference_torques(positions, velocities, targets, pitch, forces):
-    """The core's output for the same inputs, in JOINT_NAMES order."""
+def reference_torques(positions, velocities, targets):
+    """The core's output for the same inputs (ControllerDriver's IMU, FORCES), in JOINT_NAMES
+    order."""
     ctl = PostureController()
-    q = (0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2))
+    q = pitch_quaternion(PITCH)
     return list(ctl.compute(positions, velocities, targets,
                             trunk_pitch_from_quaternion(*q),
-                            trunk_pitch_rate_from_gyro(*q, 0.0, 0.1, 0.0), *forces))
+                            trunk_pitch_rate_from_gyro(*q, 0.0, PITCH_RATE, 0.0), *FORCES))
 
 
 @pytest.fixture
@@ -82,7 +36,7 @@ def controller(spawn):
 
 
 def test_answers_each_joint_state_with_one_command_equal_to_the_core(controller, ros_node):
-    driver = Driver(ros_node)
+    driver = ControllerDriver(ros_node)
     rng = random.Random(3)
     positions = [rng.uniform(-0.3, 0.3) for _ in JOINT_NAMES]
     velocities = [rng.uniform(-1, 1) for _ in JOINT_NAMES]
@@ -92,12 +46,11 @@ def test_answers_each_joint_state_with_one_command_equal_to_the_core(controller,
     rng.shuffle(order)
     names = [JOINT_NAMES[i] for i in order] + ['head_pan']
     for tick in range(1, 6):
-        driver.tick(tick * 1_000_000, names, [positions[i] for i in order] + [9.0],
-                    [velocities[i] for i in order] + [9.0], targets)
-        assert driver.wait_commands(tick), f'no command for tick {tick}'
+        driver.tick(tick * MS, names, [positions[i] for i in order] + [9.0],
+                    [velocities[i] for i in order] + [9.0], targets, forces=FORCES)
     spin_until(ros_node, lambda: False, timeout=0.3)
     assert len(driver.commands) == 5
-    expected = reference_torques(positions, velocities, targets, 0.05, (20, 5))
+    expected = reference_torques(positions, velocities, targets)
     # the first tick builds up stance hysteresis just like the reference: compare it
     assert driver.commands[0] == pytest.approx(expected, abs=1e-12)
     for command in driver.commands:
@@ -105,34 +58,30 @@ def test_answers_each_joint_state_with_one_command_equal_to_the_core(controller,
 
 
 def test_missing_joint_and_nan_give_finite_safe_output(controller, ros_node):
-    driver = Driver(ros_node)
+    driver = ControllerDriver(ros_node)
     names = list(JOINT_NAMES[:-1])  # r_ankle_roll missing
-    driver.tick(1_000_000, names, [0.0] * 9, [1.0] * 9, [0, 0, 0, 0])
-    assert driver.wait_commands(1)
+    driver.tick(1 * MS, names, [0.0] * 9, [1.0] * 9, [0, 0, 0, 0], forces=FORCES)
     assert driver.commands[0] == [0.0] * len(JOINT_NAMES)
     velocities = [0.5] * len(JOINT_NAMES)
     positions = [0.0] * len(JOINT_NAMES)
     positions[2] = math.nan
-    driver.tick(2_000_000, JOINT_NAMES, positions, velocities, [0, 0, 0, 0])
-    assert driver.wait_commands(2)
+    driver.tick(2 * MS, JOINT_NAMES, positions, velocities, [0, 0, 0, 0], forces=FORCES)
     safe = driver.commands[1]
     assert all(math.isfinite(v) for v in safe)
     assert safe == pytest.approx([-0.2 * 0.5] * len(JOINT_NAMES))  # damping only
-    driver.tick(3_000_000, JOINT_NAMES, [0.0] * 10, velocities, [0, 0, 0, 0],
-                imu_quat=(0.0, 0.0, 0.0, 0.0))
-    assert driver.wait_commands(3)
+    driver.tick(3 * MS, JOINT_NAMES, [0.0] * 10, velocities, [0, 0, 0, 0],
+                quaternion=(0.0, 0.0, 0.0, 0.0), forces=FORCES)
     assert driver.commands[2] == pytest.approx([-0.1] * len(JOINT_NAMES))
 
 
 def test_output_order_follows_the_joints_parameter(spawn, ros_node):
     joints = ['r_knee', 'l_knee']
     spawn(NODE + ['--ros-args', '-p', f'joints:=[{",".join(joints)}]'])
-    driver = Driver(ros_node)
+    driver = ControllerDriver(ros_node)
     positions = [0.0] * len(JOINT_NAMES)
     targets = [0.0, 0.3, 0.0, 0.2]  # l_knee target 0.3, r_knee 0.2
-    driver.tick(1_000_000, JOINT_NAMES, positions, [0.0] * 10, targets)
-    assert driver.wait_commands(1)
-    full = reference_torques(positions, [0.0] * 10, targets, 0.05, (20, 5))
+    driver.tick(1 * MS, JOINT_NAMES, positions, [0.0] * 10, targets, forces=FORCES)
+    full = reference_torques(positions, [0.0] * 10, targets)
     assert driver.commands[0] == pytest.approx(
         [full[JOINT_NAMES.index('r_knee')], full[JOINT_NAMES.index('l_knee')]])
 
@@ -141,15 +90,13 @@ def test_live_parameter_change_is_validated(controller, ros_node):
     results = set_parameters(ros_node, 'posture_controller_node',
                              [Parameter('knee_kp', value=40.0)])
     assert results[0].successful
-    driver = Driver(ros_node)
-    driver.tick(1_000_000, JOINT_NAMES, [0.0] * 10, [0.0] * 10, [0.0, 0.1, 0.0, 0.0])
-    assert driver.wait_commands(1)
+    driver = ControllerDriver(ros_node)
+    driver.tick(1 * MS, JOINT_NAMES, [0.0] * 10, [0.0] * 10, [0.0, 0.1, 0.0, 0.0])
     assert driver.commands[0][JOINT_NAMES.index('l_knee')] == pytest.approx(40.0 * 0.1)
     bad = set_parameters(ros_node, 'posture_controller_node',
                          [Parameter('knee_kp', value=-5.0)])
     assert not bad[0].successful and 'knee_kp' in bad[0].reason
-    driver.tick(2_000_000, JOINT_NAMES, [0.0] * 10, [0.0] * 10, [0.0, 0.1, 0.0, 0.0])
-    assert driver.wait_commands(2)
+    driver.tick(2 * MS, JOINT_NAMES, [0.0] * 10, [0.0] * 10, [0.0, 0.1, 0.0, 0.0])
     assert driver.commands[1][JOINT_NAMES.index('l_knee')] == pytest.approx(40.0 * 0.1)
 
 

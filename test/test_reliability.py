@@ -16,7 +16,6 @@ that checks it.
 """
 from __future__ import annotations
 
-import array
 import concurrent.futures
 import math
 import os
@@ -28,30 +27,28 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from geometry_msgs.msg import Wrench, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import Wrench
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
+from drivers import MS, ControllerDriver, CpgDriver, Listener, stamp_ns
 from ros_helpers import (NODE_EXECUTABLES, descendants, get_parameter, left_running,
                          processes_running, set_parameters, spin_until,
                          wait_for_subscribers)
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray
 
 from biped_sim.model import JOINT_NAMES
-from cpg_msgs.msg import CpgState, GaitStatus
+from biped_sim.simulator import DEFAULT_TORQUE_LIMITS
 from gait_tools.bag import bag_summary
+from node_support.throttle import THROTTLE_S   # every node: a repeated message once per 2 s
+from posture_controller import PostureController
+from posture_controller.parameters import SPECS_BY_NAME
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN = str(ROOT / 'scripts' / 'run')
-CPG_JOINTS = ['l_hip_pitch', 'l_knee', 'r_hip_pitch', 'r_knee']
 #: posture_controller's default saturation per joint, JOINT_NAMES order [N m]
-CONTROLLER_LIMITS = [10.0, 10.0, 10.0, 5.0, 5.0, 10.0, 10.0, 10.0, 5.0, 5.0]
-SIM_LIMITS = CONTROLLER_LIMITS           # biped_sim's default motor limits, the same numbers
-SAFE_DAMPING = 0.2                       # posture_controller's default safe_damping [N m s/rad]
-THROTTLE_S = 2.0                         # every node throttles a repeated message to 1 per 2 s
-MS = 1_000_000
+CONTROLLER_LIMITS = PostureController().torque_limits.tolist()
+SIM_LIMITS = list(DEFAULT_TORQUE_LIMITS)   # biped_sim's default motor limits
+SAFE_DAMPING = SPECS_BY_NAME['safe_damping'].default   # [N m s/rad]
 #: the simulator's wait_for_topics in the loop tests (cpg and controller read its wrenches,
 #: the controller its IMU; cpg_node is ready once its targets' writer has matched the
 #: controller)
@@ -123,66 +120,6 @@ def procs(ros_env, tmp_path):
 def pause(node, seconds):
     """Keep the test node spinning for `seconds` (e.g. to let a throttle window pass)."""
     spin_until(node, lambda: False, timeout=seconds)
-
-
-def non_finite_fields(msg, path='msg'):
-    """Paths of every float field of a message (nested, arrays included) that is NaN or inf."""
-    bad = []
-    if isinstance(msg, float):
-        if not math.isfinite(msg):
-            bad.append(path)
-    elif hasattr(msg, 'get_fields_and_field_types'):
-        for name in msg.get_fields_and_field_types():
-            bad += non_finite_fields(getattr(msg, name), f'{path}.{name}')
-    elif isinstance(msg, (list, tuple, array.array, np.ndarray)):
-        for index, value in enumerate(msg):
-            bad += non_finite_fields(float(value) if isinstance(value, np.floating) else value,
-                                     f'{path}[{index}]')
-    return bad
-
-
-def stamp_ns(msg):
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-
-
-def set_stamp(msg, t_ns):
-    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 1_000_000_000)
-    return msg
-
-
-class Listener:
-    """Keeps every message of the graph's topics, in arrival order per topic."""
-
-    TOPICS = {'/joint_states': JointState, '/imu': Imu, '/left_foot/wrench': WrenchStamped,
-              '/right_foot/wrench': WrenchStamped, '/ground_truth/odom': Odometry,
-              '/gait/status': GaitStatus, '/clock': Clock, '/cpg/joint_targets': JointState,
-              '/cpg/state': CpgState, '/effort_controller/commands': Float64MultiArray}
-
-    def __init__(self, node, topics):
-        self.received = {topic: [] for topic in topics}
-        qos = QoSProfile(depth=1000)
-        for topic in topics:
-            node.create_subscription(self.TOPICS[topic], topic, self._keep(topic), qos)
-
-    def _keep(self, topic):
-        messages = self.received[topic]
-        return lambda msg: messages.append((time.monotonic(), msg))
-
-    def messages(self, topic, since=-math.inf):
-        return [m for t, m in self.received[topic] if t > since]
-
-    def non_finite(self):
-        """(topic, field) of every NaN/inf received on any topic."""
-        return [(topic, field) for topic, items in self.received.items()
-                for _, msg in items for field in non_finite_fields(msg)]
-
-    def sim_time(self):
-        """Newest /clock [s], -1 before the first."""
-        clocks = self.received.get('/clock') or []
-        if not clocks:
-            return -1.0
-        clock = clocks[-1][1].clock
-        return clock.sec + clock.nanosec * 1e-9
 
 
 def walk_preset():
@@ -274,43 +211,6 @@ def test_sim_survives_a_rejected_command_followed_by_a_sync_timeout(procs, ros_n
     assert 'no command for' in sim.text()
 
 
-class CpgDriver:
-    """Feeds cpg_node (sync mode) one tick at a time and keeps its answers."""
-
-    def __init__(self, node):
-        qos = QoSProfile(depth=100)
-        self.node = node
-        self.joints = node.create_publisher(JointState, '/joint_states', qos)
-        self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
-        self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
-        self.listen = Listener(node, ['/cpg/joint_targets', '/cpg/state'])
-        assert wait_for_subscribers(node, [self.joints, self.left, self.right], 60)
-        assert spin_until(node, lambda: node.count_publishers('/cpg/state') > 0, 60)
-
-    @property
-    def targets(self):
-        return self.listen.messages('/cpg/joint_targets')
-
-    def tick(self, t_ns, names=None, positions=None, velocities=None, forces=(20.0, 20.0)):
-        """Publish one tick; wait for its answer; return the targets message."""
-        names = CPG_JOINTS + ['l_ankle_pitch'] if names is None else names
-        positions = [0.1, 0.2, -0.1, 0.2, 0.0] if positions is None else positions
-        velocities = [0.3, -0.2, 0.1, 0.0, 0.0] if velocities is None else velocities
-        left, right = WrenchStamped(), WrenchStamped()
-        left.wrench.force.z, right.wrench.force.z = forces
-        n = len(self.targets)
-        self.left.publish(set_stamp(left, t_ns))
-        self.right.publish(set_stamp(right, t_ns))
-        self.joints.publish(set_stamp(JointState(name=names, position=positions,
-                                                 velocity=velocities), t_ns))
-        assert spin_until(self.node, lambda: len(self.targets) > n
-                          and len(self.listen.messages('/cpg/state')) > n, 20), \
-            f'no answer to the tick at {t_ns} ns'
-        answer = self.targets[-1]
-        assert stamp_ns(answer) == t_ns
-        return list(answer.position)
-
-
 def test_cpg_rejects_malformed_joint_states_and_keeps_its_targets(procs, ros_node):
     cpg = procs('cpg', node_cmd('cpg_generator', 'cpg_node'))
     driver = CpgDriver(ros_node)
@@ -373,57 +273,6 @@ def test_cpg_rejects_a_nan_foot_force_naming_the_field(procs, ros_node):
                       5), cpg.text()[-1500:]
     assert driver.tick(5 * MS) != previous
     assert driver.listen.non_finite() == []
-
-
-class ControllerDriver:
-    """Feeds posture_controller_node (sync mode) one tick at a time, keeps the commands."""
-
-    def __init__(self, node):
-        self.node = node
-        qos = QoSProfile(depth=100)
-        self.joints = node.create_publisher(JointState, '/joint_states', qos)
-        self.targets = node.create_publisher(JointState, '/cpg/joint_targets', qos)
-        self.imu = node.create_publisher(Imu, '/imu', qos)
-        self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
-        self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
-        self.listen = Listener(node, ['/effort_controller/commands'])
-        assert wait_for_subscribers(node, [self.joints, self.targets, self.imu, self.left,
-                                           self.right], 60)
-        assert spin_until(node, lambda: node.count_publishers('/effort_controller/commands')
-                          > 0, 60)
-
-    @property
-    def commands(self):
-        return [list(m.data) for m in self.listen.messages('/effort_controller/commands')]
-
-    def tick(self, t_ns, names=None, positions=None, velocities=None, targets=None,
-             target_names=None, quaternion=None, forces=(20.0, 3.0)):
-        """Publish the five inputs of one tick; wait for the command; return it."""
-        names = list(JOINT_NAMES) if names is None else names
-        positions = [0.05] * 10 if positions is None else positions
-        velocities = [0.5] * 10 if velocities is None else velocities
-        targets = [0.1, 0.3, -0.1, 0.2] if targets is None else targets
-        target_names = CPG_JOINTS if target_names is None else target_names
-        pitch = 0.05
-        quaternion = (0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)) \
-            if quaternion is None else quaternion
-        imu = Imu()
-        o = imu.orientation
-        o.x, o.y, o.z, o.w = quaternion
-        imu.angular_velocity.y = 0.1
-        left, right = WrenchStamped(), WrenchStamped()
-        left.wrench.force.z, right.wrench.force.z = forces
-        n = len(self.commands)
-        self.targets.publish(set_stamp(JointState(name=target_names, position=targets), t_ns))
-        self.imu.publish(set_stamp(imu, t_ns))
-        self.left.publish(set_stamp(left, t_ns))
-        self.right.publish(set_stamp(right, t_ns))
-        self.joints.publish(set_stamp(JointState(name=names, position=positions,
-                                                 velocity=velocities), t_ns))
-        assert spin_until(self.node, lambda: len(self.commands) > n, 20), \
-            f'no command for the tick at {t_ns} ns'
-        assert len(self.commands) == n + 1, 'more than one command for one joint state'
-        return self.commands[-1]
 
 
 def test_controller_answers_malformed_inputs_with_bounded_finite_torques(procs, ros_node):
