@@ -384,3 +384,18 @@ def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():
     assert start['hip_bandwidth'] == 20.0 and 'knee_bandwidth' not in start
     assert start['cpg_frequency_hz'] == pytest.approx(MIDDLE['cpg_frequency_hz'])
     assert set(start) == {p.name for p in SEARCH_SPACE} - {'knee_bandwidth'}
+
+
+def test_list_names_every_searched_number_and_every_scenario(capsys):
+    from gait_tools.gait_search.cli import main
+    from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
+    from gait_tools.gait_search.space import SEARCH_SPACE, SEARCH_SPACE_VERSION
+    assert main(['--list']) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith(f'search space v{SEARCH_SPACE_VERSION}: {len(SEARCH_SPACE)} ')
+    for p in SEARCH_SPACE:
+        assert any(line.startswith(f'  {p.name} [{p.low:g}, {p.high:g}]') for line in lines)
+    for name in SCENARIOS:
+        mark = '*' if name in DEFAULT_SCENARIOS else ' '
+        assert any(line.startswith(f'{mark} {name}: ') for line in lines), name
+    assert '10 deg down for 1 m, then 10 deg up, always 40 s' in '\n'.join(lines)

@@ -18,8 +18,8 @@ from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-from gait_tools.gait_search.space import (CPG, SEARCH_SPACE_BY_NAME, SEARCH_SPACE_VERSION,
-                                          search_point_from_preset)
+from gait_tools.gait_search.space import (CPG, SEARCH_SPACE, SEARCH_SPACE_BY_NAME,
+                                          SEARCH_SPACE_VERSION, search_point_from_preset)
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
                                           run_worker, split_trials, study_runs,
@@ -80,6 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--note', default=None,
                         help='with --out: a line for the preset header (e.g. why this trial)')
     parser.add_argument('--quiet', action='store_true', help='no per-trial progress lines')
+    parser.add_argument('--list', action='store_true',
+                        help='print the search space and every scenario, then exit')
     return parser
 
 
@@ -134,6 +136,9 @@ def main(argv=None) -> int:
     """Entry point of the gait_search CLI."""
     parser = build_parser()
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.list:
+        print('\n'.join(describe_search()))
+        return 0
     scenarios = _check_args(parser, args)
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -313,6 +318,20 @@ def main(argv=None) -> int:
         write_preset(args.out, base, best.params, header, history)
         print(f'gait_search: wrote {args.out} and {history_path(args.out)}', file=sys.stderr)
     return 0
+
+
+def describe_search() -> list[str]:
+    """`--list`: every searched number (range, scale, why) and every scenario, the defaults
+    marked."""
+    lines = [f'search space v{SEARCH_SPACE_VERSION}: {len(SEARCH_SPACE)} numbers '
+             '(log: sampled on a log scale)']
+    for p in SEARCH_SPACE:
+        lines.append(f'  {p.name} [{p.low:g}, {p.high:g}]{" log" if p.log else ""}: {p.why}')
+    lines.append(f'scenarios ({len(SCENARIOS)}; * = a new study\'s default, --scenarios)')
+    for name, scenario in SCENARIOS.items():
+        mark = '*' if name in DEFAULT_SCENARIOS else ' '
+        lines.append(f'{mark} {name}: {scenario.describe()}')
+    return lines
 
 
 def _now() -> str:

@@ -24,6 +24,33 @@ class Scenario:
     timing: LoopTiming = LoopTiming()
     model: ModelError = ModelError()
 
+    def describe(self) -> str:
+        """The rollout in words: terrain, push, duration and whatever of the robot's timing
+        and model differs from the 1 ms lockstep on the nominal model."""
+        parts = [self.terrain.describe()]
+        if self.push is not None:
+            parts.append(f'a {self.push.direction} push of {self.push.impulse_ns:g} N s at '
+                         f'{self.push.time_s:g} s')
+        timing, model = self.timing, self.model
+        if timing.control_period_s is not None:
+            parts.append(f'{timing.control_period_s * 1e3:g} ms control period')
+        if timing.latency_s or timing.jitter_s:
+            parts.append(f'{timing.latency_s * 1e3:.3g} ms latency' + (
+                f' + U(0, {timing.jitter_s * 1e3:.3g}) ms jitter' if timing.jitter_s else ''))
+        if timing.target_lag_periods:
+            parts.append(f'CPG targets {timing.target_lag_periods} period late')
+        if model.mass_scale != 1.0:
+            parts.append(f'mass x{model.mass_scale:.3g}')
+        if model.ground_stiffness != _THESIS_STIFFNESS:
+            parts.append(f'ground stiffness x{model.ground_stiffness / _THESIS_STIFFNESS:.3g}')
+        if model.friction != ModelError().friction:
+            parts.append(f'friction {model.friction:.3g}')
+        if model.imu_noise_rad:
+            parts.append(f'IMU noise {model.imu_noise_rad:.3g} rad')
+        if self.duration_s is not None:
+            parts.append(f'always {self.duration_s:g} s')
+        return ', '.join(parts)
+
     def with_duration(self, duration_s: float) -> Scenario:
         """This scenario with its duration fixed (explicit durations win)."""
         return dataclasses.replace(self, duration_s=self.duration_s or duration_s)
