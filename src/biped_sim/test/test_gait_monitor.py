@@ -61,7 +61,7 @@ def test_distance_speed_and_fall_are_recorded():
         True, 'tilt', 2_001 * MS)
 
 
-@pytest.mark.parametrize('kwargs', [{'touchdown_force_n': 1.0, 'liftoff_force_n': 2.0},
+@pytest.mark.parametrize('kwargs', [{'stance_threshold_on': 1.0, 'stance_threshold_off': 2.0},
                                     {'min_airborne_s': -0.1}, {'min_airborne_s': 2.0}])
 def test_bad_settings_are_refused(kwargs):
     with pytest.raises(ValueError):

@@ -3,8 +3,9 @@
 A thin node around :func:`cpg_generator.create_cpg` (Matsuoka or Van der Pol model). Each
 /joint_states message is one update: the CPG integrates over the time since the previous
 stamp (sim time, from the stamps; the first update does not integrate) with the hip and
-knee angles and rates of that state as feedback, gated per leg by stance (foot normal force
-above `stance_force_threshold`). It publishes the joint targets theta_hat on
+knee angles and rates of that state as feedback, gated per leg by stance (node_support.stance:
+in when the foot's normal force rises above `stance_threshold_on`, out when it falls below
+`stance_threshold_off`). It publishes the joint targets theta_hat on
 /cpg/joint_targets (sensor_msgs/JointState: the four `joint_names`, positions in rad,
 stamped like the state it answers) and the neural state on /cpg/state (cpg_msgs/CpgState).
 
@@ -26,9 +27,9 @@ with `/cpg_node/ready:0` in its `wait_for_topics` waits for (scripts/walk does),
 targets reach the controller and the recorder. Empty (the default): ~/ready at once.
 
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
-the tonic input, the feedback gains, the standing angles and the output gains and offsets
-can be changed while running (`ros2 param set`), the others need a restart (use a preset:
---ros-args --params-file <preset>.yaml).
+the tonic input, the feedback gains, the standing angles, the output gains and offsets and
+the stance thresholds can be changed while running (`ros2 param set`), the others need a
+restart (use a preset: --ros-args --params-file <preset>.yaml).
 """
 from __future__ import annotations
 
@@ -48,6 +49,8 @@ from node_support import parameters as spec_params
 from node_support.messages import WRENCH_TOPICS, non_finite, wrench_problem
 from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
+from node_support.spec import check
+from node_support.stance import STANCE_SPECS, FeetStance, check_thresholds
 from node_support.readiness import announce_ready, parse_topic_counts, writers_matched
 from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
@@ -55,6 +58,8 @@ from node_support.throttle import ThrottledLog
 INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
 
 OWN_TOPICS = ('/cpg/joint_targets', '/cpg/state')
+
+_STANCE_SPECS = {spec.name: spec for spec in STANCE_SPECS}
 
 
 class CpgNode(Node):
@@ -78,7 +83,14 @@ class CpgNode(Node):
                 f'joint_names={self.joint_names}: need 4 distinct names (l_hip, l_knee, '
                 'r_hip, r_knee order)')
         self.mode = node_values['mode']
-        self.stance_force = node_values['stance_force_threshold']
+        try:
+            self.feet = FeetStance(node_values['stance_threshold_on'],
+                                   node_values['stance_threshold_off'])
+        except ValueError as exc:
+            raise spec_params.ParameterError(str(exc)) from exc
+        self.add_on_set_parameters_callback(
+            spec_params.on_set_callback(STANCE_SPECS, self._validate_stance,
+                                        self._apply_stance))
         try:
             ready_when = parse_topic_counts(node_values['ready_when_matched'],
                                             'ready_when_matched')
@@ -115,8 +127,10 @@ class CpgNode(Node):
         self.ready_publisher = None
         self._ready_timer = self.create_timer(0.02, self._check_ready)
         self.get_logger().info(
-            f'mode={self.mode} joint_names={self.joint_names} stance_force_threshold='
-            f'{self.stance_force} N ' + ' '.join(f'{k}={v}' for k, v in values.items()))
+            f'mode={self.mode} joint_names={self.joint_names} stance_threshold_on='
+            f'{self.feet.left.threshold_on_n} N stance_threshold_off='
+            f'{self.feet.left.threshold_off_n} N '
+            + ' '.join(f'{k}={v}' for k, v in values.items()))
 
     def _check_ready(self) -> None:
         """Until ready: whether the writers named in ready_when_matched have their readers."""
@@ -136,6 +150,19 @@ class CpgNode(Node):
     def _apply(self, name, value) -> None:
         self.cpg.set_parameter(name, value)
         self.get_logger().info(f'{name} set to {value}')
+
+    def _validate_stance(self, name, value):
+        value = check(_STANCE_SPECS[name], value)
+        thresholds = {'stance_threshold_on': self.feet.left.threshold_on_n,
+                      'stance_threshold_off': self.feet.left.threshold_off_n, name: value}
+        check_thresholds(thresholds['stance_threshold_on'], thresholds['stance_threshold_off'])
+        return value
+
+    def _apply_stance(self, name, value) -> None:
+        on, off = self.feet.left.threshold_on_n, self.feet.left.threshold_off_n
+        self.feet.set_thresholds(value if name == 'stance_threshold_on' else on,
+                                 value if name == 'stance_threshold_off' else off)
+        self.get_logger().info(f'{name} set to {value} N')
 
     def _on_input(self, name: str):
         pairing = self._pairing
@@ -208,7 +235,7 @@ class CpgNode(Node):
             dt = 0.0
         try:   # the same tick as the harness's (cpg_generator.tick)
             stance, diverged = cpg_tick(self.cpg, dt, angles, rates, force_left, force_right,
-                                        self.stance_force)
+                                        self.feet)
         except ValueError as exc:   # the core's own checks; nothing above should reach it
             self._log.error('input', f'{exc}; rejected: CPG not advanced, previous targets '
                             're-sent')

@@ -29,8 +29,8 @@ from typing import Any
 import yaml
 from node_support.joints import CPG_JOINT_NAMES  # noqa: F401 (re-exported)
 from node_support.spec import ParameterSpec
+from node_support.stance import STANCE_SPECS
 
-from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
 
 # CPG_JOINT_NAMES (re-exported): order of the four oscillators, their outputs and every
 # length-4 CPG array (the graph's joint-name contract, node_support.joints).
@@ -175,9 +175,7 @@ NODE_SPECS = (
                   item=str, length=4),
     ParameterSpec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
                   '(newest wrenches)', choices=('sync', 'realtime')),
-    ParameterSpec('stance_force_threshold', float, STANCE_FORCE_THRESHOLD_N, 'N',
-                  'a leg is in stance (its feedback active) when its foot normal force '
-                  'exceeds this', *STANCE_FORCE_THRESHOLD_RANGE_N),
+    *STANCE_SPECS,   # a leg's feedback is active while its foot is in stance
     ParameterSpec('ready_when_matched', list, [], '',
                   'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
                   'create ~/ready once each writer has matched N readers; empty: at once',

@@ -5,22 +5,23 @@ compute the same thing by construction.
 """
 from __future__ import annotations
 
+from node_support.stance import FeetStance
+
 from cpg_generator.matsuoka import CpgDivergedError
-from cpg_generator.stance import leg_in_stance
 
 
 def cpg_tick(cpg, dt: float, angles, rates, left_force: float, right_force: float,
-             stance_threshold: float) -> tuple[tuple[bool, bool], bool]:
+             feet: FeetStance) -> tuple[tuple[bool, bool], bool]:
     """Advance `cpg` by `dt` [s] with the hip/knee `angles` [rad] and `rates` [rad/s] as
-    feedback (CPG_JOINT_NAMES order), each leg's feedback active while its foot's normal force
-    [N] exceeds `stance_threshold` (thesis section 5.5.2, eq. 5.8-5.9).
+    feedback (CPG_JOINT_NAMES order), each leg's feedback active while its foot is in stance
+    (thesis section 5.5.2, eq. 5.8-5.9): `feet` is fed the feet's normal forces [N] and
+    decides (node_support.stance, the rule every node uses).
 
     A CPG that diverges is reset to its initial state. Returns ((left_stance, right_stance),
     diverged); the targets are ``cpg.targets``. ValueError from the core's own input checks
     propagates (nothing is advanced).
     """
-    stance = (leg_in_stance(left_force, stance_threshold),
-              leg_in_stance(right_force, stance_threshold))
+    stance = feet.update(left_force, right_force)
     try:
         cpg.step(dt, angles, rates, *stance)
     except CpgDivergedError:

@@ -6,7 +6,7 @@ functions the nodes call:
 1. the simulator's state of tick t (biped_sim.BipedSim arrays);
 2. the CPG update (cpg_node): cpg_generator.tick.cpg_tick with dt = stamp difference (0 on
    the first tick), hip/knee angles and rates as feedback, stance per leg from the foot
-   normal force;
+   normal force (node_support.stance, the rule of every node);
 3. the controller (posture_controller_node): trunk pitch, pitch rate and yaw from the IMU
    (posture_controller.trunk_angles_from_imu), PostureController.compute;
 4. the torques go down the command link (biped_sim.command_link, as in biped_sim_node): with
@@ -40,11 +40,12 @@ from biped_sim.terrain import SLOPE_START_M, TerrainSpec
 from cpg_generator.factory import create_cpg
 from cpg_generator.params import CPG_JOINT_NAMES, load_params_file, preset_path
 from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
-from cpg_generator.stance import STANCE_FORCE_THRESHOLD_N, STANCE_FORCE_THRESHOLD_RANGE_N
 from cpg_generator.tick import cpg_tick
 from posture_controller import (PostureController, PostureControllerParams,
                                 trunk_angles_from_imu)
 from posture_controller.parameters import NODE_SPECS as CONTROLLER_NODE_SPECS
+from node_support.spec import check
+from node_support.stance import STANCE_SPECS, FeetStance
 
 from gait_tools import metrics
 from gait_tools.robot_timing import LoopTiming, ModelError
@@ -121,14 +122,11 @@ def _section(node: str):
         raise ValueError(f'{node}: {exc}') from None
 
 
-def _stance_force(value) -> float:
-    """cpg_node's stance_force_threshold, checked as the node checks it."""
-    low, high = STANCE_FORCE_THRESHOLD_RANGE_N
-    if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not (math.isfinite(value) and low <= value <= high):
-        raise ValueError(f'cpg_node: stance_force_threshold={value!r} out of range; allowed: '
-                         f'[{low}, {high}] (N)')
-    return float(value)
+def _feet_stance(cpg_values: Mapping[str, Any]) -> FeetStance:
+    """cpg_node's stance rule from its stance_threshold_on/_off, checked as the node checks
+    them."""
+    on, off = (check(spec, cpg_values.get(spec.name, spec.default)) for spec in STANCE_SPECS)
+    return FeetStance(on, off)
 
 
 def segment_boundaries(terrain: TerrainSpec) -> list[tuple[str, float, float]] | None:
@@ -177,10 +175,9 @@ class ClosedLoop:
         if unknown:
             raise ValueError(f'biped_sim_node section: parameters {unknown} are not used by '
                              f'the harness (known: {list(SIM_KEYS)})')
-        self.stance_force = _stance_force(cpg_values.get('stance_force_threshold',
-                                                         STANCE_FORCE_THRESHOLD_N))
         self.terrain = terrain
         with _section('cpg_node'):
+            self.feet = _feet_stance(cpg_values)
             self.cpg = create_cpg(_without(cpg_values, CPG_NODE_ONLY))
         with _section('posture_controller_node'):
             self.controller = PostureController(PostureControllerParams.from_dict(
@@ -234,7 +231,8 @@ class ClosedLoop:
         positions, velocities = sim.joint_positions, sim.joint_velocities
         orientation, gyro = sim.imu_orientation, sim.imu_angular_velocity
         left, right = sim.left_foot_wrench, sim.right_foot_wrench
-        threshold = self.stance_force
+        feet = self.feet
+        feet.reset()
         link = self.link
         link.reset()
         period_ns = int(round(sim.control_period * 1e9))
@@ -254,7 +252,7 @@ class ClosedLoop:
             dt = 0.0 if last_ns is None else (t_ns - last_ns) * 1e-9
             last_ns = t_ns
             cpg_tick(cpg, dt, positions[_CPG_INDEX], velocities[_CPG_INDEX], left[2], right[2],
-                     threshold)
+                     feet)
             targets = cpg.targets
             if answered is not None:   # the controller has the targets of `lag` ticks before
                 answered.append(targets.copy())

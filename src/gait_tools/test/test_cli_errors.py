@@ -80,12 +80,20 @@ def test_load_preset_raises_value_error_naming_the_file(bad_files, name, problem
 @pytest.mark.parametrize('value', ['.nan', '[1, 2]', 'high'])
 def test_a_bad_value_in_a_preset_file_names_the_file_and_the_parameter(tmp_path, value):
     path = tmp_path / 'preset.yaml'
-    path.write_text(f'cpg_node:\n  ros__parameters:\n    stance_force_threshold: {value}\n')
-    with pytest.raises(ValueError, match='stance_force_threshold') as error:
+    path.write_text(f'cpg_node:\n  ros__parameters:\n    stance_threshold_on: {value}\n')
+    with pytest.raises(ValueError, match='stance_threshold_on') as error:
         ClosedLoop(load_preset(str(path)), TerrainSpec())
     assert str(path) in str(error.value) and '[0.0, 1000.0]' in str(error.value)
     proc = run('gait_tools.gait_eval', '--params', path, '--duration', '0.01')
-    assert_one_line(proc, 2, str(path), 'stance_force_threshold', 'allowed')
+    assert_one_line(proc, 2, str(path), 'stance_threshold_on', 'allowed')
+
+
+def test_stance_thresholds_in_a_preset_are_checked_together(tmp_path):
+    path = tmp_path / 'preset.yaml'
+    path.write_text('cpg_node:\n  ros__parameters:\n    stance_threshold_off: 9.0\n')
+    with pytest.raises(ValueError, match=r'stance_threshold_off=9.0 out of range '
+                                         r'\[0.0, stance_threshold_on=5.0\]'):
+        ClosedLoop(load_preset(str(path)), TerrainSpec())
 
 
 @pytest.mark.filterwarnings('ignore::cpg_generator.conditions.OscillationConditionWarning')

@@ -6,4 +6,6 @@
 - :mod:`node_support.joints`: the joint-name contract (pure Python, imported by the cores).
 - :mod:`node_support.spec`: the one parameter schema (ParameterSpec) and its validator.
 - :mod:`node_support.messages`: the input checks the loop nodes share.
+- :mod:`node_support.stance`: the one stance rule (pure Python, used by the cores and the
+  simulator's gait monitor).
 """

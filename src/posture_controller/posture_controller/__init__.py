@@ -15,12 +15,11 @@ from .parameters import (
     PARAMETER_SPECS, SPECS_BY_NAME, ParameterSpec, PostureControllerParams,
     validate_parameter,
 )
-from .stance import StanceDetector
 
 __all__ = [
     'CPG_JOINT_NAMES', 'DOUBLE_SUPPORT_TRUNK_SHARE', 'JOINT_NAMES', 'PARAMETER_SPECS',
     'SPECS_BY_NAME', 'TRUNK_TERM_SIGN', 'JointIndexCache', 'ParameterSpec',
-    'PostureController', 'PostureControllerParams', 'StanceDetector', 'joint_index_map',
+    'PostureController', 'PostureControllerParams', 'joint_index_map',
     'trunk_angles_from_imu', 'trunk_pitch_from_quaternion', 'trunk_pitch_rate_from_gyro',
     'trunk_yaw_from_quaternion',
     'validate_parameter',

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from node_support.stance import FeetStance
+
 from .joints import (
     CPG_JOINT_NAMES, CPG_L_HIP, CPG_L_KNEE, CPG_R_HIP, CPG_R_KNEE, JOINT_NAMES,
     L_ANKLE_PITCH, L_ANKLE_ROLL, L_HIP_PITCH, L_HIP_ROLL, L_KNEE,
@@ -24,7 +26,6 @@ from .laws import (
     saturate, uphill_flexion_targets,
 )
 from .parameters import SPECS_BY_NAME, PostureControllerParams
-from .stance import StanceDetector
 
 _N_JOINTS = len(JOINT_NAMES)
 _N_TARGETS = len(CPG_JOINT_NAMES)
@@ -116,7 +117,7 @@ class PostureController:
       [0, ``knee_limit``]), plus a one-sided ``limit_stiffness`` spring when the measured
       angle is past a limit (the core cannot know whether the simulator or robot enforces
       joint ranges; set ``limit_stiffness`` to 0 where it does).
-    - Ankle pitch, per leg, from the two :class:`StanceDetector` s on the foot normal
+    - Ankle pitch, per leg, from the stance rule (node_support.stance) on the foot normal
       forces:
 
       * single support, stance leg: posture stabilizer eq. 5.10 with the level-foot target
@@ -157,10 +158,7 @@ class PostureController:
         if params is None:
             params = PostureControllerParams()
         self._params = params
-        self._left_stance = StanceDetector(params.stance_threshold_on,
-                                           params.stance_threshold_off)
-        self._right_stance = StanceDetector(params.stance_threshold_on,
-                                            params.stance_threshold_off)
+        self._stance = FeetStance(params.stance_threshold_on, params.stance_threshold_off)
         self._ground = GroundPitchEstimate(params.ground_pitch_adaptation)
         self._heading_reference: float | None = None
         self._torques = np.zeros(_N_JOINTS)
@@ -198,10 +196,7 @@ class PostureController:
     def _apply_params(self, params: PostureControllerParams) -> None:
         """Copy ``params`` into plain float attributes read by the hot path."""
         self._params = params
-        self._left_stance.set_thresholds(params.stance_threshold_on,
-                                         params.stance_threshold_off)
-        self._right_stance.set_thresholds(params.stance_threshold_on,
-                                          params.stance_threshold_off)
+        self._stance.set_thresholds(params.stance_threshold_on, params.stance_threshold_off)
         self._ground.adaptation = params.ground_pitch_adaptation
         limits = self._torque_limits
         for leg_offset in (0, 5):
@@ -221,12 +216,12 @@ class PostureController:
     @property
     def left_in_stance(self) -> bool:
         """Stance state of the left foot after the last :meth:`compute`."""
-        return self._left_stance.in_stance
+        return self._stance.left.in_stance
 
     @property
     def right_in_stance(self) -> bool:
         """Stance state of the right foot after the last :meth:`compute`."""
-        return self._right_stance.in_stance
+        return self._stance.right.in_stance
 
     @property
     def ground_pitch(self) -> float:
@@ -242,8 +237,7 @@ class PostureController:
     def reset(self) -> None:
         """Forget the stance states, the ground estimate, the held heading and the last
         fault (e.g. on a simulation reset)."""
-        self._left_stance.reset()
-        self._right_stance.reset()
+        self._stance.reset()
         self._ground.reset()
         self._heading_reference = None
         self._torques[:] = 0.0
@@ -299,8 +293,7 @@ class PostureController:
         target = _as_float_list(cpg_targets, _N_TARGETS, 'cpg_targets')
 
         # Stance first, so it tracks the feet even through a step with a bad state.
-        left_stance = self._left_stance.update(left_normal_force)
-        right_stance = self._right_stance.update(right_normal_force)
+        left_stance, right_stance = self._stance.update(left_normal_force, right_normal_force)
 
         # One finiteness test for all inputs: a sum is finite only if every term is.
         yaw = 0.0 if trunk_yaw is None else trunk_yaw

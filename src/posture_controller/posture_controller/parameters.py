@@ -15,6 +15,7 @@ from typing import Any
 
 from node_support.joints import JOINT_NAMES
 from node_support.spec import ParameterSpec
+from node_support.stance import STANCE_SPECS, check_thresholds
 
 _DEG = math.pi / 180.0
 
@@ -99,12 +100,8 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
           'saturation of the hip roll torque'),
     _spec('ankle_roll_torque_limit', 5.0, 'N m', 0.0, 1000.0,
           'saturation of the ankle roll torque'),
-    # Stance detection (hysteresis on the foot normal force; total weight is about 27 N).
-    _spec('stance_threshold_on', 5.0, 'N', 0.0, 1000.0,
-          'a foot enters stance when its normal force rises above this'),
-    _spec('stance_threshold_off', 2.0, 'N', 0.0, 1000.0,
-          'a foot leaves stance when its normal force falls below this '
-          '(must be <= stance_threshold_on)'),
+    # Stance: the one rule of every node (node_support.stance).
+    *STANCE_SPECS,
     # Fallback when inputs are stale, missing or non-finite.
     _spec('safe_damping', 0.2, 'N m s/rad', 0.0, 10.0,
           'joint damping of the safe output (tau = -safe_damping * velocity, '
@@ -197,10 +194,7 @@ class PostureControllerParams:
         for spec in PARAMETER_SPECS:
             object.__setattr__(self, spec.name,
                                validate_parameter(spec.name, getattr(self, spec.name)))
-        if self.stance_threshold_off > self.stance_threshold_on:
-            raise ValueError(
-                f'stance_threshold_off={self.stance_threshold_off!r} out of range '
-                f'[0.0, stance_threshold_on={self.stance_threshold_on!r}] (N)')
+        check_thresholds(self.stance_threshold_on, self.stance_threshold_off)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> PostureControllerParams:

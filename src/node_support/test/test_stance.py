@@ -1,17 +1,11 @@
-"""Stance detection with hysteresis on the foot normal force."""
+"""The one stance rule (node_support.stance): hysteresis on the foot normal force."""
 
 import math
-import sys
-from pathlib import Path
 
 import pytest
 
-try:
-    import posture_controller  # noqa: F401
-except ImportError:  # source checkout without the package installed
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from posture_controller import StanceDetector  # noqa: E402
+from node_support.stance import (STANCE_SPECS, STANCE_THRESHOLD_OFF_N, STANCE_THRESHOLD_ON_N,
+                                 FeetStance, StanceDetector)
 
 
 def test_hysteresis_sequence():
@@ -50,11 +44,29 @@ def test_set_thresholds_keeps_state():
 
 
 @pytest.mark.parametrize('on, off, pattern', [
-    (2.0, 5.0, 'threshold_off_n=5.0'),
-    (5.0, -1.0, 'threshold_off_n=-1.0'),
-    (math.nan, 1.0, 'threshold_on_n=nan'),
-    (-1.0, -2.0, 'threshold_on_n=-1.0'),
+    (2.0, 5.0, r'stance_threshold_off=5.0 out of range \[0.0, stance_threshold_on=2.0\]'),
+    (5.0, -1.0, 'stance_threshold_off=-1.0'),
+    (math.nan, 1.0, 'stance_threshold_on=nan'),
+    (-1.0, -2.0, r'stance_threshold_on=-1.0 out of range \[0.0, 1000.0\] \(N\)'),
 ])
 def test_invalid_thresholds(on, off, pattern):
     with pytest.raises(ValueError, match=pattern):
         StanceDetector(on, off)
+    with pytest.raises(ValueError, match=pattern):
+        FeetStance().set_thresholds(on, off)
+
+
+def test_feet_decide_independently_with_the_same_rule():
+    feet = FeetStance()
+    assert feet.update(10.0, 0.0) == (True, False)
+    assert feet.update(3.0, 4.0) == (True, False)     # left holds, right not yet on
+    assert feet.update(1.0, 6.0) == (False, True)
+    assert feet.state == (False, True)
+    feet.reset(in_stance=True)
+    assert feet.state == (True, True)
+
+
+def test_specs_carry_the_defaults():
+    assert [(s.name, s.default, s.unit) for s in STANCE_SPECS] == [
+        ('stance_threshold_on', STANCE_THRESHOLD_ON_N, 'N'),
+        ('stance_threshold_off', STANCE_THRESHOLD_OFF_N, 'N')]
