@@ -29,3 +29,9 @@ def test_each_row_matches_its_spec(name):
     assert number(default) == pytest.approx(spec.default)
     assert unit.split()[0] == spec.unit
     assert bounds(span) == pytest.approx((spec.min, spec.max))
+
+
+def test_the_preset_table_lists_every_preset():
+    from cpg_generator.params import list_presets
+    rows = table_rows(README, '| preset | sections | what |')
+    assert sorted(rows) == list_presets()
