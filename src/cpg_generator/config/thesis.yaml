@@ -28,8 +28,8 @@ cpg_node:
     feedback_hip_velocity_gain: 0.2   # K_hd, rad/(rad/s)
     feedback_knee_position_gain: 0.5  # K_kp, rad/rad
     feedback_knee_velocity_gain: 0.5  # K_kd, rad/(rad/s)
-    standing_hip_angle: 0.0           # theta_h0, rad (upright)
-    standing_knee_angle: 0.0          # theta_k0, rad (upright)
+    standing_hip_angle: -0.0873       # theta_h0, rad: the hip of the standing robot (home pose, -5 deg)
+    standing_knee_angle: 0.1745       # theta_k0, rad: its knee (+10 deg); section 5.5.2
     output_gain_hip: 1.0              # beyond the thesis; 1 = eq. 5.6
     output_gain_knee: 1.0             # beyond the thesis; 1 = eq. 5.7
     output_offset_hip: 0.0            # rad, beyond the thesis

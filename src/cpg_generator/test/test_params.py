@@ -123,7 +123,13 @@ def test_thesis_preset_is_table_5_2_and_5_3():
         'ankle_roll_kd': 2.0}
     text = preset_path('thesis').read_text()
     assert 'does NOT oscillate in isolation' in text and '2.5' in text
-    assert MatsuokaCpgParams.from_dict(cpg) == MatsuokaCpgParams()
+    # theta_h0, theta_k0 (eq. 5.8-5.9): "the initial hip and knee angle when the robot is
+    # standing upright", the simulator's home pose (hip -5 deg, knee +10 deg)
+    assert cpg['standing_hip_angle'] == pytest.approx(math.radians(-5.0), abs=1e-4)
+    assert cpg['standing_knee_angle'] == pytest.approx(math.radians(10.0), abs=1e-4)
+    assert MatsuokaCpgParams.from_dict(cpg) == dataclasses.replace(
+        MatsuokaCpgParams(), standing_hip_angle=cpg['standing_hip_angle'],
+        standing_knee_angle=cpg['standing_knee_angle'])
 
 
 def test_vdp_preset_is_table_a_1():
