@@ -3,32 +3,33 @@ units, ranges, models and run-time flags (the table is written by hand; this kee
 from pathlib import Path
 
 import pytest
-from readme_tables import bounds, number, table_rows
+from readme_tables import check_row, spec_table, table_rows
 
-from cpg_generator.params import PARAMETER_SPECS
+from cpg_generator.params import NODE_SPECS, PARAMETER_SPECS
 
 README = Path(__file__).resolve().parents[1] / 'README.md'
 HEADER = '| name | type | default | unit | range | models | run-time | description |'
+NODE_HEADER = '| name | type | default | unit | range | run-time | description |'
+NODE = {spec.name: spec for spec in NODE_SPECS}
 
 
 def test_the_table_lists_every_parameter_once():
-    assert sorted(table_rows(README, HEADER)) == sorted(PARAMETER_SPECS)
+    assert sorted(spec_table(README, HEADER)) == sorted(PARAMETER_SPECS)
 
 
 @pytest.mark.parametrize('name', sorted(PARAMETER_SPECS))
 def test_each_row_matches_its_spec(name):
     spec = PARAMETER_SPECS[name]
-    _, kind, default, unit, span, models, runtime, _ = table_rows(README, HEADER)[name]
-    assert runtime == ('yes' if spec.runtime else 'no')
-    assert models == ('both' if len(spec.models) == 2 else spec.models[0])
-    if spec.choices:
-        assert kind == 'string' and default == f'`{spec.default}`'
-        assert span == ' \\| '.join(f'`{c}`' for c in spec.choices)
-        return
-    assert kind == 'double'
-    assert number(default) == pytest.approx(spec.default)
-    assert unit.split()[0] == spec.unit
-    assert bounds(span) == pytest.approx((spec.min, spec.max))
+    row = spec_table(README, HEADER)[name]
+    assert row['models'] == ('both' if len(spec.models) == 2 else spec.models[0])
+    check_row(row, spec)
+
+
+def test_the_node_only_table_matches_the_node_specs():
+    rows = spec_table(README, NODE_HEADER)
+    assert sorted(rows) == sorted(NODE)
+    for name, spec in NODE.items():
+        check_row(rows[name], spec)
 
 
 def test_the_preset_table_lists_every_preset():
