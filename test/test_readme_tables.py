@@ -1,10 +1,31 @@
-"""Reading the parameter tables of the package READMEs, for the tests that keep them true to
-the parameter specs (the tables are written by hand)."""
+"""The parameter tables of the package READMEs say what the parameter specs say: names,
+types, defaults, units, ranges, models and run-time flags; and cpg_generator's preset table
+lists every preset. The tables are written by hand for readers; these tests keep them true."""
 import math
 import re
 from pathlib import Path
 
 import pytest
+
+from biped_sim.biped_sim_node import PARAMETER_SPECS as SIM_SPECS
+from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
+from cpg_generator.params import PARAMETER_SPECS as CPG_SPECS
+from cpg_generator.params import list_presets
+from gait_tools.recorder_node import PARAMETER_SPECS as RECORDER_SPECS
+from posture_controller.parameters import NODE_SPECS as CONTROLLER_NODE_SPECS
+from posture_controller.parameters import PARAMETER_SPECS as CONTROLLER_SPECS
+
+SRC = Path(__file__).resolve().parents[1] / 'src'
+HEADER = '| name | type | default | unit | range | run-time | description |'
+CPG_HEADER = '| name | type | default | unit | range | models | run-time | description |'
+TABLES = {   # name: (README, header, which table with that header, specs)
+    'biped_sim_node': ('biped_sim', HEADER, 0, SIM_SPECS),
+    'cpg (both models)': ('cpg_generator', CPG_HEADER, 0, CPG_SPECS.values()),
+    'cpg_node': ('cpg_generator', HEADER, 0, CPG_NODE_SPECS),
+    'posture_controller': ('posture_controller', HEADER, 0, CONTROLLER_SPECS),
+    'posture_controller_node': ('posture_controller', HEADER, 1, CONTROLLER_NODE_SPECS),
+    'recorder_node': ('gait_tools', HEADER, 0, RECORDER_SPECS),
+}
 
 
 def table_rows(readme: Path, header: str, nth: int = 0) -> dict[str, list[str]]:
@@ -66,3 +87,22 @@ def check_row(row: dict[str, str], spec) -> None:
     elif spec.type in (int, float):
         assert number(row['default']) == pytest.approx(spec.default), row
         assert bounds(row['range'].split(';')[0]) == pytest.approx((spec.min, spec.max)), row
+
+
+
+@pytest.mark.parametrize('table', sorted(TABLES))
+def test_each_table_lists_every_parameter_once_as_its_spec_says(table):
+    package, header, nth, specs = TABLES[table]
+    rows = spec_table(SRC / package / 'README.md', header, nth)
+    specs = {spec.name: spec for spec in specs}
+    assert sorted(rows) == sorted(specs)
+    for name, spec in specs.items():
+        check_row(rows[name], spec)
+        if 'models' in rows[name]:
+            assert rows[name]['models'] == ('both' if len(spec.models) == 2
+                                            else spec.models[0]), name
+
+
+def test_the_preset_table_lists_every_preset():
+    rows = table_rows(SRC / 'cpg_generator' / 'README.md', '| preset | sections | what |')
+    assert sorted(rows) == list_presets()
