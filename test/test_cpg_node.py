@@ -38,7 +38,7 @@ def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
     assert list(driver.targets[-1].position) == list(last.output)
 
 
-def test_live_tonic_input_change_and_rejection(spawn, ros_node):
+def test_live_parameter_changes_and_rejections(spawn, ros_node):
     spawn(NODE)
     driver = CpgDriver(ros_node)
     ok = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=6.0)])
@@ -50,6 +50,16 @@ def test_live_tonic_input_change_and_rejection(spawn, ros_node):
     assert get_parameter(ros_node, 'cpg_node', 'tonic_input') == 6.0
     read_only = set_parameters(ros_node, 'cpg_node', [Parameter('tau_membrane', value=0.2)])
     assert not read_only[0].successful
+    # the stance rule's thresholds (node_support.stance), checked together
+    assert list(driver.states[-1].feedback_active) == [True] * 4      # 20 N on both feet
+    crossed = set_parameters(ros_node, 'cpg_node', [Parameter('stance_threshold_off', value=9.0)])
+    assert not crossed[0].successful
+    assert 'stance_threshold_off=9.0 out of range [0.0, stance_threshold_on=5.0]' in \
+        crossed[0].reason
+    for name, value in (('stance_threshold_on', 30.0), ('stance_threshold_off', 25.0)):
+        assert set_parameters(ros_node, 'cpg_node', [Parameter(name, value=value)])[0].successful
+    driver.tick(MS)                                                   # 20 N < 25 N: swing
+    assert list(driver.states[-1].feedback_active) == [False] * 4
 
 
 def test_ready_appears_only_once_its_writers_have_matched_the_readers(spawn, ros_node):

@@ -128,8 +128,7 @@ class CpgNode(Node):
         self._ready_timer = self.create_timer(0.02, self._check_ready)
         self.get_logger().info(
             f'mode={self.mode} joint_names={self.joint_names} stance_threshold_on='
-            f'{self.feet.left.threshold_on_n} N stance_threshold_off='
-            f'{self.feet.left.threshold_off_n} N '
+            f'{self.feet.thresholds[0]} N stance_threshold_off={self.feet.thresholds[1]} N '
             + ' '.join(f'{k}={v}' for k, v in values.items()))
 
     def _check_ready(self) -> None:
@@ -151,17 +150,17 @@ class CpgNode(Node):
         self.cpg.set_parameter(name, value)
         self.get_logger().info(f'{name} set to {value}')
 
+    def _stance_thresholds_with(self, name, value) -> tuple[float, float]:
+        on, off = self.feet.thresholds
+        return (value, off) if name == 'stance_threshold_on' else (on, value)
+
     def _validate_stance(self, name, value):
         value = check(_STANCE_SPECS[name], value)
-        thresholds = {'stance_threshold_on': self.feet.left.threshold_on_n,
-                      'stance_threshold_off': self.feet.left.threshold_off_n, name: value}
-        check_thresholds(thresholds['stance_threshold_on'], thresholds['stance_threshold_off'])
+        check_thresholds(*self._stance_thresholds_with(name, value))
         return value
 
     def _apply_stance(self, name, value) -> None:
-        on, off = self.feet.left.threshold_on_n, self.feet.left.threshold_off_n
-        self.feet.set_thresholds(value if name == 'stance_threshold_on' else on,
-                                 value if name == 'stance_threshold_off' else off)
+        self.feet.set_thresholds(*self._stance_thresholds_with(name, value))
         self.get_logger().info(f'{name} set to {value} N')
 
     def _on_input(self, name: str):

@@ -111,6 +111,11 @@ class FeetStance:
         """(left in stance, right in stance)."""
         return self.left.in_stance, self.right.in_stance
 
+    @property
+    def thresholds(self) -> tuple[float, float]:
+        """(threshold_on_n, threshold_off_n) [N]."""
+        return self.left.threshold_on_n, self.left.threshold_off_n
+
     def set_thresholds(self, threshold_on_n: float, threshold_off_n: float) -> None:
         """Change both feet's thresholds, keeping their state; ValueError if invalid."""
         check_thresholds(threshold_on_n, threshold_off_n)
