@@ -55,6 +55,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
+from node_support.native_deadline import NativeDeadline
 from node_support.parameters import ParameterError
 
 #: environment variable naming the executor: 'events' (default) or 'single'
@@ -148,8 +149,10 @@ def _drain(executor, context, progress: Callable[[], int]) -> None:
 #: after the spin (and a node's `close()`), destroying the node and shutting rclpy down get this
 #: long [s] before the process is ended anyway (see :class:`Teardown`)
 TEARDOWN_LIMIT_S = 5.0
-#: how much later faulthandler's C watchdog ends a teardown stuck with the GIL held [s]
+#: how much later a teardown stuck with the GIL held is ended, from C (see :class:`Teardown`) [s]
 TEARDOWN_BACKSTOP_S = 2.0
+#: the stacks are printed this long before that end [s]
+NATIVE_AFTER_STACKS_S = 0.2
 
 
 class Teardown:
@@ -161,18 +164,37 @@ class Teardown:
     under one deadline of `limit_s`: past it, a watchdog thread prints one line,
     ``<node>: teardown stuck in <step> for <limit_s> s; exiting with status <status>``, and
     ends the process with the status it would have had. A hang that holds the GIL (inside
-    C++ code) stops that thread too; faulthandler's watchdog, a C thread, then ends the process
-    TEARDOWN_BACKSTOP_S later, with status 1 and every thread's stack on stderr. The
-    interpreter's own finalisation (collecting what is left of DDS) is not run: after the last
-    step the process ends with ``os._exit(status)``, its output flushed.
+    C++ code: ``destroy_when_not_in_use`` has spun that way) stops that thread too; then,
+    TEARDOWN_BACKSTOP_S later, faulthandler prints every thread's stack on stderr and a
+    native deadline (node_support.native_deadline: POSIX timers calling C, no Python) prints
+    the same line, ``... holding the GIL; exiting with status <status>``, on stdout and ends
+    the process with that status. (Where those timers are missing, faulthandler ends it with
+    status 1.) The interpreter's own finalisation (collecting what is left of DDS) is not run:
+    after the last step the process ends with ``os._exit(status)``, its output flushed.
     """
 
     def __init__(self, name: str, status: int, limit_s: float):
         self.name, self.status, self.limit_s = name, status, limit_s
-        self.step = 'starting'
         self._finished = threading.Event()
-        faulthandler.dump_traceback_later(limit_s + TEARDOWN_BACKSTOP_S, exit=True)
+        backstop = limit_s + TEARDOWN_BACKSTOP_S
+        self._native = NativeDeadline()
+        self.step = 'starting'
+        if self._native.arm(backstop + NATIVE_AFTER_STACKS_S, status):
+            faulthandler.dump_traceback_later(backstop, exit=False)
+        else:
+            faulthandler.dump_traceback_later(backstop, exit=True)
         threading.Thread(target=self._watch, name='teardown-watchdog', daemon=True).start()
+
+    @property
+    def step(self) -> str:
+        return self._step
+
+    @step.setter
+    def step(self, step: str) -> None:
+        self._step = step
+        self._native.say(f'{self.name}: teardown stuck in {step} for '
+                         f'{self.limit_s + TEARDOWN_BACKSTOP_S:g} s, holding the GIL; '
+                         f'exiting with status {self.status}')
 
     def _watch(self) -> None:
         if not self._finished.wait(self.limit_s):
@@ -191,6 +213,7 @@ class Teardown:
     def exit(self) -> NoReturn:
         self._finished.set()
         faulthandler.cancel_dump_traceback_later()
+        self._native.cancel()
         _exit(self.status)
 
 

@@ -55,7 +55,7 @@ def run(where=None, hang=None, bad_parameter=False):
     start = time.monotonic()
     proc = subprocess.run([sys.executable, '-c', program], capture_output=True, text=True,
                           timeout=60, env=os.environ)
-    return proc.returncode, proc.stderr, time.monotonic() - start
+    return proc.returncode, proc.stderr + proc.stdout, time.monotonic() - start
 
 
 def test_a_clean_teardown_exits_at_once_with_status_0():
@@ -80,8 +80,15 @@ def test_a_node_that_rejected_a_parameter_still_exits_2_when_shutdown_hangs():
     assert 'teardown stuck in rclpy shutdown for 1 s; exiting with status 2' in err, err
 
 
-def test_a_hang_holding_the_gil_is_ended_by_the_backstop_with_status_1_and_the_stack():
-    status, err, took = run(where='destroy_node', hang='gil')
-    assert status == 1, err
-    assert 'Timeout' in err and 'destroy_node' in err, err
+@pytest.mark.parametrize('where, bad_parameter, status', [('destroy_node', False, 0),
+                                                          ('rclpy shutdown', True, 2)])
+def test_a_hang_holding_the_gil_is_ended_from_c_with_its_own_status(where, bad_parameter,
+                                                                    status):
+    """The watchdog thread cannot run then; the native deadline (POSIX timers) prints the
+    stacks and the line naming the step and exits with the status the node would have had."""
+    code, out, took = run(where=where, hang='gil', bad_parameter=bad_parameter)
+    assert code == status, out
+    assert (f'teardown_test_node: teardown stuck in {where} for 3 s, holding the GIL; '
+            f'exiting with status {status}') in out, out
+    assert 'Timeout' in out, out    # faulthandler's stacks
     assert took < 30, took
