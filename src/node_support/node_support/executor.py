@@ -147,12 +147,13 @@ def _drain(executor, context, progress: Callable[[], int]) -> None:
 
 
 #: after the spin (and a node's `close()`), destroying the node and shutting rclpy down get this
-#: long [s] before the process is ended anyway (see :class:`Teardown`)
-TEARDOWN_LIMIT_S = 5.0
-#: how much later a teardown stuck with the GIL held is ended, from C (see :class:`Teardown`) [s]
-TEARDOWN_BACKSTOP_S = 2.0
-#: the stacks are printed this long before that end [s]
-NATIVE_AFTER_STACKS_S = 0.2
+#: long [s] before the process is ended anyway (see :class:`Teardown`; a clean teardown takes
+#: 10-100 ms here)
+TEARDOWN_LIMIT_S = 3.0
+#: a teardown stuck with the GIL held: the stacks are printed this long after the limit, and
+#: the process is ended from C this long after it [s] (see :class:`Teardown`)
+STACKS_AFTER_LIMIT_S = 0.3
+NATIVE_AFTER_LIMIT_S = 0.5
 
 
 class Teardown:
@@ -164,25 +165,23 @@ class Teardown:
     under one deadline of `limit_s`: past it, a watchdog thread prints one line,
     ``<node>: teardown stuck in <step> for <limit_s> s; exiting with status <status>``, and
     ends the process with the status it would have had. A hang that holds the GIL (inside
-    C++ code: ``destroy_when_not_in_use`` has spun that way) stops that thread too; then,
-    TEARDOWN_BACKSTOP_S later, faulthandler prints every thread's stack on stderr and a
-    native deadline (node_support.native_deadline: POSIX timers calling C, no Python) prints
-    the same line, ``... holding the GIL; exiting with status <status>``, on stdout and ends
-    the process with that status. (Where those timers are missing, faulthandler ends it with
-    status 1.) The interpreter's own finalisation (collecting what is left of DDS) is not run:
-    after the last step the process ends with ``os._exit(status)``, its output flushed.
+    C++ code: ``destroy_when_not_in_use`` has spun that way) stops that thread too; then
+    faulthandler prints every thread's stack on stderr (STACKS_AFTER_LIMIT_S after the limit)
+    and a native deadline (node_support.native_deadline: POSIX timers calling C, no Python)
+    prints the same line, ``... holding the GIL; exiting with status <status>``, on stdout and
+    ends the process with that status (NATIVE_AFTER_LIMIT_S after the limit). Where those
+    timers are missing, faulthandler ends it with status 1 instead. The interpreter's own
+    finalisation (collecting what is left of DDS) is not run: after the last step the process
+    ends with ``os._exit(status)``, its output flushed.
     """
 
     def __init__(self, name: str, status: int, limit_s: float):
         self.name, self.status, self.limit_s = name, status, limit_s
         self._finished = threading.Event()
-        backstop = limit_s + TEARDOWN_BACKSTOP_S
         self._native = NativeDeadline()
         self.step = 'starting'
-        if self._native.arm(backstop + NATIVE_AFTER_STACKS_S, status):
-            faulthandler.dump_traceback_later(backstop, exit=False)
-        else:
-            faulthandler.dump_traceback_later(backstop, exit=True)
+        native = self._native.arm(limit_s + NATIVE_AFTER_LIMIT_S, status)
+        faulthandler.dump_traceback_later(limit_s + STACKS_AFTER_LIMIT_S, exit=not native)
         threading.Thread(target=self._watch, name='teardown-watchdog', daemon=True).start()
 
     @property
@@ -192,9 +191,8 @@ class Teardown:
     @step.setter
     def step(self, step: str) -> None:
         self._step = step
-        self._native.say(f'{self.name}: teardown stuck in {step} for '
-                         f'{self.limit_s + TEARDOWN_BACKSTOP_S:g} s, holding the GIL; '
-                         f'exiting with status {self.status}')
+        self._native.say(f'{self.name}: teardown stuck in {step} for {self.limit_s:g} s, '
+                         f'holding the GIL; exiting with status {self.status}')
 
     def _watch(self) -> None:
         if not self._finished.wait(self.limit_s):

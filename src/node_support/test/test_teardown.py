@@ -88,7 +88,7 @@ def test_a_hang_holding_the_gil_is_ended_from_c_with_its_own_status(where, bad_p
     stacks and the line naming the step and exits with the status the node would have had."""
     code, out, took = run(where=where, hang='gil', bad_parameter=bad_parameter)
     assert code == status, out
-    assert (f'teardown_test_node: teardown stuck in {where} for 3 s, holding the GIL; '
+    assert (f'teardown_test_node: teardown stuck in {where} for 1 s, holding the GIL; '
             f'exiting with status {status}') in out, out
     assert 'Timeout' in out, out    # faulthandler's stacks
     assert took < 30, took
