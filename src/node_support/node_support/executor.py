@@ -10,9 +10,9 @@ for every callback (`bench/perf.py`; docs/performance.md). In realtime mode that
 command answering a state arrives about twice as late with the SingleThreadedExecutor
 (docs/robot_timing.md).
 
-Teardown: rcl/rmw can hang while a node is destroyed, with either executor (seen about once
-in a thousand shutdowns here: a node that had logged its shutdown, or rejected a start-up
-parameter, still running 30-60 s later, its main thread in ``Node.destroy_node``). The cause
+Teardown: rcl/rmw can hang while a node is destroyed, with either executor (13 of 8000
+shutdowns in bench/shutdown_cycles.py: a node that had logged its shutdown still running, its
+main thread in ``Node.destroy_node`` with the GIL held). The cause
 is not known, so the teardown is bounded (:class:`Teardown`): a node that is told to stop,
 stops, with the status it would have had.
 
@@ -159,13 +159,13 @@ NATIVE_AFTER_LIMIT_S = 0.5
 class Teardown:
     """The end of a node's process, under one deadline: destroy the node, shut rclpy down, exit.
 
-    rcl/rmw can hang while a node is destroyed (a Fast DDS thread waited on for ever, seen
-    about once in a thousand shutdowns on this machine, with either executor). By then nothing
+    rcl/rmw can hang while a node is destroyed (about one shutdown in 600 on this machine,
+    with either executor, in rclpy's ``destroy_when_not_in_use`` with the GIL held). By then nothing
     is left to save: the spin has stopped and the node's data is closed. So the steps run
     under one deadline of `limit_s`: past it, a watchdog thread prints one line,
     ``<node>: teardown stuck in <step> for <limit_s> s; exiting with status <status>``, and
     ends the process with the status it would have had. A hang that holds the GIL (inside
-    C++ code: ``destroy_when_not_in_use`` has spun that way) stops that thread too; then
+    C++ code, as those did) stops that thread too; then
     faulthandler prints every thread's stack on stderr (STACKS_AFTER_LIMIT_S after the limit)
     and a native deadline (node_support.native_deadline: POSIX timers calling C, no Python)
     prints the same line, ``... holding the GIL; exiting with status <status>``, on stdout and
