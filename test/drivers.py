@@ -15,6 +15,7 @@ from std_msgs.msg import Float64MultiArray
 
 from cpg_msgs.msg import CpgState, GaitStatus
 from node_support.joints import CPG_JOINT_NAMES, JOINT_NAMES
+from node_support.sync import stamp_ns as stamp_of
 
 MS = 1_000_000
 
@@ -36,7 +37,8 @@ def non_finite_fields(msg, path='msg'):
 
 
 def stamp_ns(msg):
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    """A stamped message's header.stamp in nanoseconds (node_support.sync.stamp_ns)."""
+    return stamp_of(msg.header.stamp)
 
 
 def set_stamp(msg, t_ns):

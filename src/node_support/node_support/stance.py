@@ -117,8 +117,8 @@ class FeetStance:
         return self.left.threshold_on_n, self.left.threshold_off_n
 
     def set_thresholds(self, threshold_on_n: float, threshold_off_n: float) -> None:
-        """Change both feet's thresholds, keeping their state; ValueError if invalid."""
-        check_thresholds(threshold_on_n, threshold_off_n)
+        """Change both feet's thresholds, keeping their state; ValueError if invalid (the
+        left foot's check raises before anything changes)."""
         self.left.set_thresholds(threshold_on_n, threshold_off_n)
         self.right.set_thresholds(threshold_on_n, threshold_off_n)
 
