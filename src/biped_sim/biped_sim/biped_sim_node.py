@@ -64,6 +64,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from biped_sim.command_link import CommandLink
 from biped_sim.gait_monitor import GaitMonitor
+from biped_sim.ground_contact import GROUND_MODELS, GroundContactParams
 from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
                                  DEFAULT_TORQUE_LIMITS, PHYSICS_TIMESTEP_S, BipedSim,
                                  SimulationDiverged)
@@ -98,6 +99,10 @@ PARAMETER_SPECS = (
     ParameterSpec('initial_pose', list, [], 'rad', '10 joint angles in joint_names order to start '
                   'from; empty for the home keyframe', item=float, length=len(JOINT_NAMES),
                   allow_empty=True),
+    ParameterSpec('ground_model', str, 'total', '', "where the thesis' ground constants (40000 "
+                  "N/m, 100 N s/m) act: 'total' under both soles (5000 N/m at each of 8 sole "
+                  "corners), 'per_point' at each corner (8 times stiffer)",
+                  choices=GROUND_MODELS),
     ParameterSpec('torque_limits', list, list(DEFAULT_TORQUE_LIMITS), 'N m', 'motor torque limit '
                   'per joint, in joint_names order, each in (0, 1000]', item=float,
                   length=len(JOINT_NAMES)),
@@ -160,7 +165,8 @@ class BipedSimNode(Node):
                 physics_timestep=p['physics_timestep'],
                 torque_limits=[float(v) for v in p['torque_limits']],
                 initial_pose=[float(v) for v in p['initial_pose']] or None,
-                fall_height=p['fall_height'], fall_tilt_deg=p['fall_tilt_deg'])
+                fall_height=p['fall_height'], fall_tilt_deg=p['fall_tilt_deg'],
+                ground=GroundContactParams(model=p['ground_model']))
         except ValueError as exc:
             raise spec_params.ParameterError(f'invalid parameter: {exc}') from exc
         joints = list(p['joints'])

@@ -17,12 +17,19 @@ limit the point slips: the anchor is moved so that its spring gives exactly the 
 This is the common linear stick-slip model of point-contact simulators; the thesis gives one
 stiffness and one damping for the ground, used here for the normal and tangential directions.
 
-Distribution of the thesis' numbers: k and b are the total stiffness and damping under the
-standing robot, i.e. under both flat soles (eight corner points), so each point carries
-k / 8 = 5000 N/m and b / 8 = 12.5 N s/m. Then the robot standing on both feet sinks
-m g / k = 0.69 mm and bounces at sqrt(k / m) = 119.5 rad/s (19.0 Hz), damping ratio
-b / (2 sqrt(k m)) = 0.15, as one spring-damper of the thesis' constants under a 2.8 kg body.
-In single support the stance sole carries half of it (20000 N/m).
+Distribution of the thesis' numbers (section 5.6 does not say where they act), the
+parameter ``model``:
+
+- ``total`` (the default): k and b are the total stiffness and damping under the standing
+  robot, i.e. under both flat soles (eight corner points), so each point carries
+  k / 8 = 5000 N/m and b / 8 = 12.5 N s/m. Then the robot standing on both feet sinks
+  m g / k = 0.69 mm and bounces at sqrt(k / m) = 119.5 rad/s (19.0 Hz), damping ratio
+  b / (2 sqrt(k m)) = 0.15, as one spring-damper of the thesis' constants under a 2.8 kg body.
+  In single support the stance sole carries half of it (20000 N/m).
+- ``per_point``: k and b act at each contact point, as a ground model of the thesis' simulator
+  (Yobotics!, whose successor is IHMC's Simulation Construction Set) applies its constants
+  at every ground contact point: eight times stiffer and more damped under the standing robot
+  (320000 N/m, 800 N s/m: 0.09 mm of sinkage, 338 rad/s, damping ratio 0.42).
 """
 
 from __future__ import annotations
@@ -36,6 +43,8 @@ import mujoco
 CORNER_SUFFIXES = ('fl', 'fr', 'bl', 'br')
 FOOT_BODIES = ('l_foot', 'r_foot')
 POINTS_PER_FOOT = len(CORNER_SUFFIXES)
+GROUND_MODELS = ('total', 'per_point')
+"""Readings of the thesis' ground constants (GroundContactParams.model; module doc)."""
 
 
 def contact_site_names(foot_body):
@@ -53,7 +62,10 @@ class GroundContactParams:
     """Constants of the ground model; totals are spread evenly over the eight sole corners.
 
     Attributes:
-        stiffness: total normal stiffness under both flat soles, N/m (thesis: 40000).
+        stiffness: normal stiffness, N/m (thesis: 40000): the total under both flat soles
+            (``model`` 'total') or that of each contact point ('per_point').
+        model: where the constants act, GROUND_MODELS: 'total' (spread over the eight
+            corners) or 'per_point' (at each corner).
         damping: total normal damping, N s/m (thesis: 100).
         tangential_stiffness: total tangential (stick) stiffness, N/m; the thesis gives one
             value for the ground, used here for both directions.
@@ -68,8 +80,21 @@ class GroundContactParams:
     tangential_stiffness: float = 40000.0
     tangential_damping: float = 100.0
     friction: float = 0.8
+    model: str = 'total'
+
+    @property
+    def points_sharing(self) -> int:
+        """Over how many contact points each constant is spread (8 or 1)."""
+        return POINTS_PER_FOOT * len(FOOT_BODIES) if self.model == 'total' else 1
+
+    @property
+    def total_stiffness(self) -> float:
+        """The normal stiffness under both flat soles, N/m."""
+        return self.stiffness * POINTS_PER_FOOT * len(FOOT_BODIES) / self.points_sharing
 
     def __post_init__(self):
+        if self.model not in GROUND_MODELS:
+            raise ValueError(f'ground model {self.model!r} is not one of {GROUND_MODELS}')
         # The forces are explicit in the 0.5 ms step: these ranges stay well inside its
         # stability limit for the 0.1 kg feet.
         for name, low, high in (('stiffness', 1.0, 1e6), ('damping', 0.0, 1000.0),
@@ -98,11 +123,13 @@ class SpringDamperGround:
         self._terrain = terrain
         self._level = terrain.spec.kind == 'level'
         point_count = POINTS_PER_FOOT * len(FOOT_BODIES)
-        #: Per-corner constants (N/m, N s/m): the totals spread over the eight corners.
-        self.point_stiffness = params.stiffness / point_count
-        self.point_damping = params.damping / point_count
-        self.point_tangential_stiffness = params.tangential_stiffness / point_count
-        self.point_tangential_damping = params.tangential_damping / point_count
+        #: Per-corner constants (N/m, N s/m): the totals spread over the eight corners, or
+        #: the constants themselves at each corner (params.model).
+        share = params.points_sharing
+        self.point_stiffness = params.stiffness / share
+        self.point_damping = params.damping / share
+        self.point_tangential_stiffness = params.tangential_stiffness / share
+        self.point_tangential_damping = params.tangential_damping / share
         site_names = [name for foot in FOOT_BODIES for name in contact_site_names(foot)]
         sites = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name) for name in site_names]
         if sites != list(range(sites[0], sites[0] + point_count)):

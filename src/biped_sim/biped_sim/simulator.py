@@ -285,7 +285,7 @@ class BipedSim:
                 x, y, z = data.site(f'{foot}_contact_{corner}').xpos
                 lowest = min(lowest, z - self.terrain.height(x, y))
         sinkage = (mujoco.mj_getTotalmass(model) * -model.opt.gravity[2]
-                   / self.ground.params.stiffness)
+                   / self.ground.params.total_stiffness)
         data.qpos[2] -= lowest + sinkage
 
     def step(self, torques, physics_steps=None):

@@ -60,11 +60,15 @@ def test_zero_torque_falls_and_fall_status_reports_it():
     assert sim.time_ns < 3_000_000_000
 
 
-def test_static_sinkage_matches_m_g_over_k():
-    sim = BipedSim()
+@pytest.mark.parametrize('ground_model, points_sharing', [('total', 8), ('per_point', 1)])
+def test_static_sinkage_matches_m_g_over_k(ground_model, points_sharing):
+    """'total': the thesis' k under both soles (0.69 mm); 'per_point': k at each of the 8
+    sole corners, eight times stiffer (0.086 mm)."""
+    sim = BipedSim(ground=GroundContactParams(model=ground_model))
+    assert sim.ground.point_stiffness == STIFFNESS / points_sharing
     hold(sim, 1.0)
     depths = sim.ground.depths(0) + sim.ground.depths(1)
-    expected = MASS * GRAVITY / STIFFNESS  # 0.69 mm
+    expected = MASS * GRAVITY / (STIFFNESS * 8 / points_sharing)
     assert np.mean(depths) == pytest.approx(expected, rel=0.10)
     assert all(sim.ground.touching(0) + sim.ground.touching(1))
     # The feet carry the weight, each about half.
@@ -376,3 +380,8 @@ def test_the_trunk_twist_is_in_the_trunk_frame():
         sim.data.qvel[0:3] = [1.0, 0.0, 0.0]
         linear, _ = sim.trunk_twist()
         assert np.allclose(linear, expected)
+
+
+def test_an_unknown_ground_model_is_refused():
+    with pytest.raises(ValueError, match="'soft' is not one of"):
+        GroundContactParams(model='soft')

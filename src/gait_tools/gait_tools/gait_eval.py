@@ -5,7 +5,8 @@
               [--push-time T --push-impulse NS --push-direction forward|backward|left|right]
               [--control-period S] [--latency-ms MS] [--jitter-ms MS]
               [--target-lag-periods N] [--mass-scale X]
-              [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M] [--friction MU]
+              [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M]
+              [--ground-model total|per_point] [--friction MU]
               [--imu-noise RAD] [--video FILE.mp4] [--json]
 
 The same cores as biped_sim_node, cpg_node and posture_controller_node, composed in one
@@ -15,7 +16,7 @@ t acts from t + latency, the previous one held until then), CPG targets N period
 realtime graph's controller answers a state with the newest targets it has, usually those of
 the previous state), and model error. The JSON echoes these settings (control_period_s,
 latency_ms, jitter_ms, target_lag_periods, mass_scale, ground_stiffness,
-ground_damping, friction, imu_noise_rad). With --json, one JSON object on
+ground_damping, friction, imu_noise_rad, ground_model). With --json, one JSON object on
 stdout (keys documented in the README); otherwise a progress line on stderr and a readable
 summary on stdout. A fall (trunk centre below biped_sim's fall_height above the ground, or
 tilted past fall_tilt_deg) ends the run, and the metrics say so.
@@ -37,6 +38,7 @@ from pathlib import Path
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
 from cpg_generator.params import load_params_file
+from biped_sim.ground_contact import GROUND_MODELS
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
 from node_support.cli import ArgumentParser, integer, number
 
@@ -103,11 +105,15 @@ def build_parser() -> ArgumentParser:
                        metavar='X', help="every link's mass and inertia times X (1)")
     robot.add_argument('--ground-stiffness', type=number(*GROUND_STIFFNESS_RANGE_N_PER_M, 'N/m'),
                        default=_MODEL.ground_stiffness, metavar='N_PER_M',
-                       help=f'total normal ground stiffness [N/m] ({_MODEL.ground_stiffness:g}, '
-                       'thesis section 5.3)')
+                       help=f'normal ground stiffness [N/m] ({_MODEL.ground_stiffness:g}, '
+                       'thesis section 5.6), the total under the robot or at each sole corner '
+                       '(--ground-model)')
     robot.add_argument('--ground-damping', type=number(*GROUND_DAMPING_RANGE_NS_PER_M, 'N s/m'),
                        default=_MODEL.ground_damping, metavar='NS_PER_M',
-                       help=f'total normal ground damping [N s/m] ({_MODEL.ground_damping:g})')
+                       help=f'normal ground damping [N s/m] ({_MODEL.ground_damping:g})')
+    robot.add_argument('--ground-model', choices=GROUND_MODELS, default=_MODEL.ground_model,
+                       help='where the ground constants act: the total under both soles or '
+                       f'at each of the 8 sole corners ({_MODEL.ground_model})')
     robot.add_argument('--friction', type=number(*FRICTION_RANGE), default=_MODEL.friction,
                        metavar='MU', help=f'ground friction coefficient ({_MODEL.friction:g})')
     robot.add_argument('--imu-noise', type=number(*IMU_NOISE_RANGE_RAD, 'rad'), default=0.0,
@@ -126,7 +132,7 @@ def robot_from_args(args) -> tuple[LoopTiming, ModelError]:
                         target_lag_periods=args.target_lag_periods)
     model = ModelError(mass_scale=args.mass_scale, ground_stiffness=args.ground_stiffness,
                        ground_damping=args.ground_damping, friction=args.friction,
-                       imu_noise_rad=args.imu_noise)
+                       imu_noise_rad=args.imu_noise, ground_model=args.ground_model)
     return timing, model
 
 

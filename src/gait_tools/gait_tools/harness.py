@@ -203,7 +203,8 @@ class ClosedLoop:
                 'ground_stiffness': self.model.ground_stiffness,
                 'ground_damping': self.model.ground_damping,
                 'friction': self.model.friction,
-                'imu_noise_rad': self.model.imu_noise_rad}
+                'imu_noise_rad': self.model.imu_noise_rad,
+                'ground_model': self.model.ground_model}
 
     def run(self, duration_s: float, push: Push | None = None,
             progress: Callable[[dict], None] | None = None,

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from biped_sim.command_link import CommandLink
-from biped_sim.ground_contact import GroundContactParams
+from biped_sim.ground_contact import GROUND_MODELS, GroundContactParams
 
 _NS_PER_S = 1_000_000_000
 
@@ -48,8 +48,9 @@ class ModelError:
     """How the simulated robot differs from the model the gait was made for.
 
     mass_scale: every link's mass and inertia times this (Table 5.1 is 1).
-    ground_stiffness [N/m], ground_damping [N s/m]: the total normal spring-damper under the
-        robot (biped_sim.ground_contact; the thesis' 40000 and 100 by default).
+    ground_stiffness [N/m], ground_damping [N s/m]: the normal spring-damper (biped_sim
+        .ground_contact; the thesis' 40000 and 100 by default), under the whole robot or at
+        each sole corner as `ground_model` says ('total' by default, or 'per_point').
     friction: Coulomb coefficient of the ground (0.8 by default).
     imu_noise_rad: standard deviation of Gaussian noise added to the trunk pitch [rad] and
         pitch rate [rad/s] the controller sees, drawn anew every control period.
@@ -60,8 +61,11 @@ class ModelError:
     ground_damping: float = _GROUND.damping
     friction: float = _GROUND.friction
     imu_noise_rad: float = 0.0
+    ground_model: str = _GROUND.model
 
     def __post_init__(self):
+        if self.ground_model not in GROUND_MODELS:
+            raise ValueError(f'ground_model={self.ground_model!r} is not one of {GROUND_MODELS}')
         check_range('mass_scale', self.mass_scale, *MASS_SCALE_RANGE)
         check_range('ground_stiffness', self.ground_stiffness, *GROUND_STIFFNESS_RANGE_N_PER_M,
                     'N/m')
@@ -73,7 +77,8 @@ class ModelError:
     def ground(self) -> GroundContactParams:
         """The simulator's ground with this error (tangential terms as the model's)."""
         return dataclasses.replace(_GROUND, stiffness=self.ground_stiffness,
-                                   damping=self.ground_damping, friction=self.friction)
+                                   damping=self.ground_damping, friction=self.friction,
+                                   model=self.ground_model)
 
 
 @dataclasses.dataclass(frozen=True)

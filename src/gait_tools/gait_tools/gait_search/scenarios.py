@@ -47,6 +47,8 @@ class Scenario:
             parts.append(f'friction {model.friction:.3g}')
         if model.imu_noise_rad:
             parts.append(f'IMU noise {model.imu_noise_rad:.3g} rad')
+        if model.ground_model != ModelError().ground_model:
+            parts.append(f'ground constants at each sole corner ({model.ground_model})')
         if self.duration_s is not None:
             parts.append(f'always {self.duration_s:g} s')
         return ', '.join(parts)
