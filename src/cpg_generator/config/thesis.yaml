@@ -50,3 +50,7 @@ posture_controller_node:
     hip_roll_kd: 1.0       # k_dhr, N m s/rad
     ankle_roll_kp: 200.0   # k_par, N m/rad (eq. 5.13)
     ankle_roll_kd: 2.0     # k_dar, N m s/rad
+
+biped_sim_node:
+  ros__parameters:
+    control_period: 0.0005 # s: the thesis updates its controllers every T_s = 0.5 ms (section 5.6)

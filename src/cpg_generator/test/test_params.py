@@ -121,6 +121,8 @@ def test_thesis_preset_is_table_5_2_and_5_3():
         'ankle_kp': 50.0, 'ankle_kd': 1.0, 'ankle_trunk_kp': 25.0, 'ankle_trunk_kd': 1.0,
         'hip_roll_kp': 100.0, 'hip_roll_kd': 1.0, 'ankle_roll_kp': 200.0,
         'ankle_roll_kd': 2.0}
+    # the procedure of section 5.6 updates the controllers every T_s = 0.5 ms
+    assert nodes['biped_sim_node'] == {'control_period': 0.0005}
     text = preset_path('thesis').read_text()
     assert 'does NOT oscillate in isolation' in text and '2.5' in text
     # theta_h0, theta_k0 (eq. 5.8-5.9): "the initial hip and knee angle when the robot is
