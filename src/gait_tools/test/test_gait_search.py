@@ -386,16 +386,62 @@ def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():
     assert set(start) == {p.name for p in SEARCH_SPACE} - {'knee_bandwidth'}
 
 
-def test_list_names_every_searched_number_and_every_scenario(capsys):
+@pytest.mark.parametrize('model', ['matsuoka', 'van_der_pol'])
+def test_list_names_every_searched_number_and_every_scenario(capsys, model):
     from gait_tools.gait_search.cli import main
     from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-    from gait_tools.gait_search.space import SEARCH_SPACE, SEARCH_SPACE_VERSION
-    assert main(['--list']) == 0
+    from gait_tools.gait_search.space import SPACES
+    space = SPACES[model]
+    assert main(['--list', '--model', model]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[0].startswith(f'search space v{SEARCH_SPACE_VERSION}: {len(SEARCH_SPACE)} ')
-    for p in SEARCH_SPACE:
+    assert lines[0].startswith(f'{model} search space v{space.version}: '
+                               f'{len(space.parameters)} ')
+    for p in space.parameters:
         assert any(line.startswith(f'  {p.name} [{p.low:g}, {p.high:g}]') for line in lines)
     for name in SCENARIOS:
         mark = '*' if name in DEFAULT_SCENARIOS else ' '
         assert any(line.startswith(f'{mark} {name}: ') for line in lines), name
     assert '10 deg down for 1 m, then 10 deg up, always 40 s' in '\n'.join(lines)
+
+
+def test_a_van_der_pol_point_makes_a_van_der_pol_preset_and_maps_back():
+    """The Van der Pol space: a point's CPG replaces the base's Matsuoka section (none of its
+    values carry over), the controller stays the base's, and the preset maps back to the
+    point (so a warm start from it starts there)."""
+    from gait_tools.gait_search.space import VAN_DER_POL
+    point = {p.name: (math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high))
+             for p in VAN_DER_POL.parameters}
+    base = load_preset('default')
+    preset = apply_overrides(base, VAN_DER_POL.overrides(point))
+    assert preset['cpg_node']['model'] == 'van_der_pol'
+    assert 'tau_membrane' not in preset['cpg_node']
+    assert preset['posture_controller_node'] == base['posture_controller_node']
+    cpg = create_cpg(preset['cpg_node'])
+    assert cpg.model == 'van_der_pol'
+    back = VAN_DER_POL.point_of(preset)
+    assert back == pytest.approx(point)
+    # Table A.1's preset maps into the ranges (its 50 deg hip range is clipped to the top)
+    a1 = VAN_DER_POL.point_of(load_preset('vdp_appendix_a'))
+    assert a1['vdp_hip_half_range_rad'] == VAN_DER_POL.by_name['vdp_hip_half_range_rad'].high
+    with pytest.raises(ValueError, match='not van_der_pol'):
+        VAN_DER_POL.point_of(base)
+
+
+def test_a_tiny_van_der_pol_search_writes_a_preset_that_walks_the_harness(tmp_path):
+    db = tmp_path / 's.db'
+    out = tmp_path / 'vdp.yaml'
+    assert gait_search.main(['--model', 'van_der_pol', '--base', 'default', '--trials', '2',
+                             '--jobs', '1', '--duration', '0.5', '--scenarios', 'level',
+                             '--startup-trials', '1', '--quiet', '--storage',
+                             f'sqlite:///{db}', '--study', 'v', '--warm-start-preset',
+                             'vdp_appendix_a', '--out', str(out)]) == 0
+    text = out.read_text()
+    assert 'van_der_pol search space v1' in text
+    assert 'vdp_angular_frequency_knee' in text and 'derived: vdp_knee_frequency_ratio' in text
+    preset = load_preset(str(out))
+    assert preset['cpg_node']['model'] == 'van_der_pol'
+    result = ClosedLoop(preset, TerrainSpec()).run(0.2)
+    assert result['sim_time_s'] == pytest.approx(0.2)
+    # resuming it as a Matsuoka study is refused: the scores would not compare
+    assert gait_search.main(['--model', 'matsuoka', '--trials', '1', '--storage',
+                             f'sqlite:///{db}', '--study', 'v', '--quiet']) == 2

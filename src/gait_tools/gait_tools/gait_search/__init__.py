@@ -1,7 +1,7 @@
 """gait_search: search CPG, feedback and controller parameters that walk (thesis section 6.2).
 
     gait_search [--trials N] [--timeout S] [--jobs N] [--seed S]
-                [--storage URL] [--study NAME] [--base PRESET]
+                [--storage URL] [--study NAME] [--model matsuoka|van_der_pol] [--base PRESET]
                 [--scenarios NAME,NAME,...] [--duration S] [--sampler tpe|random|cmaes]
                 [--warm-start OTHER_STUDY] [--out PRESET.yaml]
 
@@ -9,6 +9,11 @@ The thesis finds its parameters by hand and says there is no systematic way (sec
 This tool is one: an optuna study over the in-process closed loop (gait_tools.harness, the
 same cores as the three nodes), scored by gait_eval metrics over several terrains, seeds and
 pushes, so a parameter set has to be robust, not tuned to one track.
+
+Models. --model matsuoka (the default) searches the Matsuoka CPG of eq. 5.1-5.3 and the
+controller's gains; --model van_der_pol searches appendix A's four coupled Van der Pol
+oscillators with eq. 5.8-5.9 feedback and keeps the --base preset's controller. Each model has
+its own space and version (`space.SPACES`; `--list --model M` prints it).
 
 Storage and parallelism. Trials live in an optuna RDB storage (default SQLite under
 runs/search/); the same --storage/--study resumes a study, and several machines can work on

@@ -18,8 +18,7 @@ from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-from gait_tools.gait_search.space import (CPG, SEARCH_SPACE, SEARCH_SPACE_BY_NAME,
-                                          SEARCH_SPACE_VERSION, search_point_from_preset)
+from gait_tools.gait_search.space import MATSUOKA, SPACES, Space
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
                                           run_worker, split_trials, study_runs,
@@ -30,6 +29,7 @@ DEFAULT_STORAGE = 'sqlite:///runs/search/study.db'
 DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
+DEFAULT_MODEL = MATSUOKA.model
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,6 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f'optuna RDB storage URL ({DEFAULT_STORAGE})')
     parser.add_argument('--study', default=DEFAULT_STUDY,
                         help=f'study name; an existing one is resumed ({DEFAULT_STUDY})')
+    parser.add_argument('--model', choices=tuple(SPACES), default=None,
+                        help='the CPG model whose search space is searched (new study: '
+                        f'{DEFAULT_MODEL}; resumed: the study\'s); --list prints its space')
     parser.add_argument('--base', default=None,
                         help=f'preset whose other values the result keeps (new study: '
                         f'{DEFAULT_BASE}; resumed: the study\'s)')
@@ -70,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help='a new study first tries the search point of this preset (name '
                         'or file; search_point_from_preset), e.g. the current default')
     parser.add_argument('--search-only', default=None, metavar='NAME,NAME,...',
-                        help='search only these parameters of SEARCH_SPACE; a new study holds '
+                        help='search only these parameters of the space; a new study holds '
                         'the others at the point of --warm-start-preset (e.g. new gains for '
                         "the default's rhythm)")
     parser.add_argument('--out', default=None, help='write the best trial as this preset')
@@ -116,7 +119,8 @@ def _settle_settings(args, scenarios: list[str] | None, stored: Mapping[str, Any
     Returns (settings, conflicts): conflicts name the options that differ from the stored
     study (scores under other rollouts or another search space would not compare).
     """
-    asked = {'search_space_version': SEARCH_SPACE_VERSION, 'base': args.base,
+    space = SPACES[args.model or stored.get('model', DEFAULT_MODEL)]
+    asked = {'model': space.model, 'search_space_version': space.version, 'base': args.base,
              'scenarios': scenarios, 'duration_s': args.duration,
              'search_only': (None if args.search_only is None
                              else sorted(args.search_only.split(',')))}
@@ -137,7 +141,7 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     if args.list:
-        print('\n'.join(describe_search()))
+        print('\n'.join(describe_search(SPACES[args.model or DEFAULT_MODEL])))
         return 0
     scenarios = _check_args(parser, args)
     import optuna
@@ -163,25 +167,22 @@ def main(argv=None) -> int:
         return 2
     args.base, scenarios, args.duration = (settings['base'], settings['scenarios'],
                                            settings['duration_s'])
+    space = SPACES[settings['model']]
     try:
         base = load_preset(args.base)
     except (ValueError, FileNotFoundError) as exc:
         print(f'gait_search: error: {exc}', file=sys.stderr)
         return 2
-    if base.get(CPG, {}).get('model', 'matsuoka') != 'matsuoka':
-        print(f'gait_search: error: --base {args.base}: the search is over the Matsuoka CPG',
-              file=sys.stderr)
-        return 2
     fixed = dict(study.user_attrs.get('fixed', {}))
     if settings['search_only'] and not fixed:
-        unknown = sorted(set(settings['search_only']) - set(SEARCH_SPACE_BY_NAME))
+        unknown = sorted(set(settings['search_only']) - set(space.by_name))
         if unknown or not args.warm_start_preset or len(study.trials):
             print('gait_search: error: --search-only needs a new study, names of the search '
                   f'space (unknown: {unknown}) and --warm-start-preset for the others',
                   file=sys.stderr)
             return 2
         try:
-            point = search_point_from_preset(load_preset(args.warm_start_preset))
+            point = space.point_of(load_preset(args.warm_start_preset))
         except (ValueError, KeyError, FileNotFoundError) as exc:
             print(f'gait_search: error: --warm-start-preset {args.warm_start_preset}: {exc}',
                   file=sys.stderr)
@@ -195,7 +196,7 @@ def main(argv=None) -> int:
     queued: list[dict[str, float]] = []   # warm-start points, best first
     if args.warm_start and done_before == 0 and args.trials > 0:
         try:
-            points = warm_start_points(storage, args.warm_start, args.warm_start_trials)
+            points = warm_start_points(storage, args.warm_start, args.warm_start_trials, space)
         except KeyError:
             print(f'gait_search: error: --warm-start: no study {args.warm_start!r} in '
                   f'{args.storage}', file=sys.stderr)
@@ -207,7 +208,7 @@ def main(argv=None) -> int:
               'queued', file=sys.stderr)
     if args.warm_start_preset and done_before == 0 and args.trials > 0:
         try:
-            point = search_point_from_preset(load_preset(args.warm_start_preset))
+            point = space.point_of(load_preset(args.warm_start_preset))
             study.enqueue_trial({**point, **fixed})
             queued.insert(0, point)
         except (ValueError, KeyError) as exc:
@@ -227,7 +228,8 @@ def main(argv=None) -> int:
         jobs = [WorkerJob(k, args.storage, args.study, args.sampler, args.seed,
                           args.startup_trials, n, args.timeout, base, tuple(scenarios),
                           args.duration, started, args.quiet, fixed,
-                          cmaes_start(queued[0], fixed) if queued else None, run)
+                          cmaes_start(queued[0], fixed, space) if queued else None, run,
+                          space.model)
                 for k, n in enumerate(split_trials(args.trials, args.jobs)) if n > 0]
         stop = StopSignals()
         try:
@@ -288,25 +290,24 @@ def main(argv=None) -> int:
         seeds = ', '.join(str(s) for s in sorted({run['seed'] for run in runs}))
         header = [
             f'{name}: found by gait_search, {which} {best.number} of study {args.study!r} '
-            f'(score {best.value:+.3f}; {len(complete)} complete trials, seed {seeds}, search '
-            f'space v{settings["search_space_version"]}). Written by:',
+            f'(score {best.value:+.3f}; {len(complete)} complete trials, seed {seeds}, '
+            f'{space.model} search space v{settings["search_space_version"]}). Written by:',
             f'  {command}',
             'A ROS 2 params file for cpg_node and posture_controller_node (--ros-args '
             f'--params-file {name}) and gait_eval (--params {name}).',
             f'Base preset {args.base}: values marked searched, derived or fixed were set by the '
             'search, the others are the base\'s. Floats rounded to '
             f'{SIGNIFICANT_DIGITS} significant digits, units in brackets.',
-            f'Isolated CPG (no feedback): {best.params["cpg_frequency_hz"]:.3f} Hz, hip target '
-            f'+-{best.params["hip_amplitude_rad"]:.3f} rad, knee +-'
-            f'{abs(best.params["knee_amplitude_rad"]):.3f} rad (before the joint limits).',
+            isolated_cpg_line(space, best.params),
             f'The rollouts it was scored on and the search runs behind it: '
             f'{history_path(name).name}.',
         ] + ([f'Note: {args.note}'] if args.note else [])
         history = [
             f'How {name} was found: gait_search, written {_now()} by',
             f'  {command}',
-            f'Objective: gait_tools.gait_search.scoring.trial_score (search space v'
-            f'{settings["search_space_version"]}) of the rollout scores (rollout_score) over '
+            f'Objective: gait_tools.gait_search.scoring.trial_score ({space.model} search '
+            f'space v{settings["search_space_version"]}) of the rollout scores (rollout_score) '
+            'over '
             f'{", ".join(scenarios)}, {args.duration:g} s each.',
             f'{which.capitalize()} {best.number} of study {args.study!r} ({len(complete)} '
             f'complete trials; the best scores {study.best_value:+.4f}), score '
@@ -315,17 +316,28 @@ def main(argv=None) -> int:
             'Search runs, oldest first (warm starts seed a new study with the previous study\'s '
             'best points):',
         ] + describe_runs(storage, args.study) + ([f'Note: {args.note}'] if args.note else [])
-        write_preset(args.out, base, best.params, header, history)
+        write_preset(args.out, base, best.params, header, history, space)
         print(f'gait_search: wrote {args.out} and {history_path(args.out)}', file=sys.stderr)
     return 0
 
 
-def describe_search() -> list[str]:
-    """`--list`: every searched number (range, scale, why) and every scenario, the defaults
-    marked."""
-    lines = [f'search space v{SEARCH_SPACE_VERSION}: {len(SEARCH_SPACE)} numbers '
+def isolated_cpg_line(space: Space, values) -> str:
+    """The preset header's line on the point's CPG alone (no feedback): its frequency and
+    left hip and knee half-ranges, measured (cpg_generator.rhythm.probe_network)."""
+    from cpg_generator.rhythm import probe_network
+    cpg, _ = space.cpg_of(values)
+    probe = probe_network(cpg)
+    return (f"Isolated CPG (no feedback): {probe['frequency_hz']:.3f} Hz, hip target "
+            f"+-{probe['hip_amplitude']:.3f} rad, knee +-{probe['knee_amplitude']:.3f} rad "
+            '(before the joint limits).')
+
+
+def describe_search(space: Space = MATSUOKA) -> list[str]:
+    """`--list`: every searched number of `space` (range, scale, why) and every scenario, the
+    defaults marked."""
+    lines = [f'{space.model} search space v{space.version}: {len(space.parameters)} numbers '
              '(log: sampled on a log scale)']
-    for p in SEARCH_SPACE:
+    for p in space.parameters:
         lines.append(f'  {p.name} [{p.low:g}, {p.high:g}]{" log" if p.log else ""}: {p.why}')
     lines.append(f'scenarios ({len(SCENARIOS)}; * = a new study\'s default, --scenarios)')
     for name, scenario in SCENARIOS.items():

@@ -14,9 +14,7 @@ import yaml
 from cpg_generator.params import PARAMETER_SPECS as CPG_SPECS
 from posture_controller.parameters import SPECS_BY_NAME as CONTROLLER_SPECS
 
-from gait_tools.gait_search.space import (CONTROLLER, CPG, FIXED_CPG, PD_JOINTS,
-                                          SEARCH_SPACE_BY_NAME, apply_overrides,
-                                          preset_overrides)
+from gait_tools.gait_search.space import CONTROLLER, CPG, MATSUOKA, Space, apply_overrides
 
 SIGNIFICANT_DIGITS = 4
 """Floats are written rounded to this many significant digits: a gain known to 0.05 % is known
@@ -64,7 +62,7 @@ def _yaml_scalar(value: Any) -> str:
 
 
 def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
-                    overrides: Mapping[str, Mapping[str, Any]]) -> str:
+                    overrides: Mapping[str, Mapping[str, Any]], space: Space) -> str:
     """Where the value of `name` comes from: the base, the search (and its range), fixed by the
     search, or derived from searched numbers; with the base's value."""
     searched = name in overrides.get(node, {})
@@ -72,24 +70,12 @@ def _origin_comment(node: str, name: str, base_values: Mapping[str, Any],
                  else 'not in base')
     if not searched:
         return base_text
-    if name in SEARCH_SPACE_BY_NAME:
-        spec = SEARCH_SPACE_BY_NAME[name]
+    if name in space.by_name:
+        spec = space.by_name[name]
         return f'searched [{spec.low:g}, {spec.high:g}]; {base_text}'
-    if name in FIXED_CPG and node == CPG:
+    if name in space.fixed_cpg and node == CPG:
         return f'fixed by gait_search; {base_text}'
-    derived = {'tau_membrane': 'from cpg_frequency_hz (probe)',
-               'tau_adaptation': 'adaptation_time_ratio * tau_membrane',
-               'output_gain_hip': 'from hip_amplitude_rad (probe)',
-               'output_gain_knee': 'from knee_amplitude_rad (probe)',
-               'w_extensor_flexor': "w_extensor_flexor_fraction between 1 + tau/tau' and "
-                                    '1 + beta',
-               'standing_hip_angle': '= output_offset_hip',
-               'standing_knee_angle': '= output_offset_knee',
-               **{f'{prefix}_kp': f'I w^2, w = {prefix}_bandwidth (pd_gains)'
-                  for prefix in PD_JOINTS},
-               **{f'{prefix}_kd': f'2 zeta I w, zeta = {prefix}_damping_ratio'
-                  for prefix in PD_JOINTS}}
-    return f'derived: {derived.get(name, "searched")}; {base_text}'
+    return f'derived: {space.derived.get(name, "searched")}; {base_text}'
 
 
 def format_preset(preset: Mapping[str, Mapping[str, Any]],
@@ -123,12 +109,12 @@ def format_preset(preset: Mapping[str, Mapping[str, Any]],
 
 
 def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, float],
-                header: Sequence[str]) -> str:
-    """The preset file of search point `values`: `base` with the point's overrides, each line
-    saying where its value comes from (format_preset)."""
-    overrides = preset_overrides(values)
+                header: Sequence[str], space: Space = MATSUOKA) -> str:
+    """The preset file of search point `values` of `space`: `base` with the point's
+    overrides, each line saying where its value comes from (format_preset)."""
+    overrides = space.overrides(values)
     preset = apply_overrides(base, overrides)
-    notes = {node: {name: _origin_comment(node, name, base.get(node, {}), overrides)
+    notes = {node: {name: _origin_comment(node, name, base.get(node, {}), overrides, space)
                     for name in section} for node, section in preset.items()}
     return format_preset(preset, notes, header)
 
@@ -141,12 +127,12 @@ def history_path(path: str | Path) -> Path:
 
 def write_preset(path: str | Path, base: Mapping[str, Mapping[str, Any]],
                  values: Mapping[str, float], header: Sequence[str],
-                 history: Sequence[str] = ()) -> Path:
+                 history: Sequence[str] = (), space: Space = MATSUOKA) -> Path:
     """Write the preset file (see preset_text), and `history` (text lines) into
     history_path(path) when given; creates the directory."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(preset_text(base, values, header), encoding='utf-8')
+    path.write_text(preset_text(base, values, header, space), encoding='utf-8')
     if history:
         history_path(path).write_text('\n'.join(history) + '\n', encoding='utf-8')
     return path

@@ -7,7 +7,7 @@ import copy
 import dataclasses
 import functools
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from biped_sim.simulator import JOINT_NAMES, BipedSim
@@ -292,14 +292,177 @@ def preset_overrides(values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
     See cpg_from_search_point for the CPG, controller_from_search_point for the controller.
     Raises NotOscillating for a point whose CPG cannot oscillate.
     """
-    cpg, _ = cpg_from_search_point(values)
-    return {CPG: cpg, CONTROLLER: controller_from_search_point(values)}
+    return MATSUOKA.overrides(values)
+
+
+# ------------------------------------------------------------------------ the Van der Pol CPG
+VDP_SEARCH_SPACE_VERSION = 1
+"""Bumped when the Van der Pol space's numbers or its objective change."""
+
+VDP_SEARCH_SPACE: tuple[SearchParameter, ...] = (
+    # --- rhythm: the four coupled oscillators of appendix A (eq. A.1-A.8)
+    SearchParameter('vdp_angular_frequency_hip', 8.0, 20.0, False,
+                    'g of the hip oscillators [rad/s] (eq. A.1, A.3): with little damping a '
+                    'Van der Pol oscillator swings at about g / 2 pi, so 8-20 rad/s is '
+                    '1.3-3.2 Hz, around the ~2-3 Hz that walk this robot. Table A.1 17.'),
+    SearchParameter('vdp_knee_frequency_ratio', 0.8, 1.25, False,
+                    'g of the knee oscillators over the hips\' (eq. A.2, A.4); the coupling '
+                    'locks them to one rhythm. Table A.1 20/17 = 1.18.'),
+    SearchParameter('vdp_damping_hip', 0.1, 5.0, True,
+                    'mu of the hip oscillators [1/s]: small is a sinusoid, large a relaxation '
+                    'oscillation. Table A.1 1.'),
+    SearchParameter('vdp_damping_knee', 0.1, 5.0, True,
+                    'mu of the knee oscillators [1/s]. Table A.1 2.'),
+    SearchParameter('vdp_coupling_left_right_hip', -0.8, 0.8, False,
+                    'lambda_13 = lambda_31 (eq. A.5, A.7): hip-to-hip coupling. Table A.1 0.2.'),
+    SearchParameter('vdp_coupling_hip_knee', -0.8, 0.8, False,
+                    'lambda_12 = lambda_21 = lambda_34 = lambda_43: hip-knee coupling within a '
+                    'leg; its sign sets the knee\'s phase against the hip, and so whether the '
+                    'robot walks forwards or backwards (measured). Table A.1 -0.2.'),
+    SearchParameter('vdp_coupling_left_right_knee', -0.8, 0.8, False,
+                    'lambda_24 = lambda_42: knee-to-knee coupling. Table A.1 0.2.'),
+    # --- pattern shape: the output mapping (appendix A maps the hips to -50..50 deg, the
+    # knees to 25..45 deg; here each range is searched about the output offset)
+    SearchParameter('vdp_hip_half_range_rad', 0.1, 0.6, False,
+                    'half of the mapped hip range [rad]: x = -/+2 rho -> -/+ this (before the '
+                    'offset). Appendix A: 50 deg (0.87 rad), more than the 30 deg hip limit.'),
+    SearchParameter('vdp_knee_half_range_rad', 0.05, 0.4, False,
+                    'half of the mapped knee range [rad]. Appendix A: 10 deg (0.17 rad).'),
+    SearchParameter('output_offset_hip', -0.3, 0.15, False,
+                    'hip target bias [rad] (the centre of the hip range); also theta_h0 of '
+                    'eq. 5.8. Appendix A: 0.'),
+    SearchParameter('output_offset_knee', 0.0, 0.6, False,
+                    'knee target bias [rad]; also theta_k0 of eq. 5.9. Appendix A: 35 deg '
+                    '(0.61 rad).'),
+    # --- entrainment: eq. 5.8-5.9 feedback added to the stiffness term (appendix A has none)
+    SearchParameter('feedback_hip_position_gain', 0.0, 2.0, False,
+                    'K_hp (eq. 5.8): a steady feed of F rad shifts the hip target by about '
+                    '-F rad (cpg_generator.van_der_pol). Appendix A: 0.'),
+    SearchParameter('feedback_hip_velocity_gain', 0.0, 0.3, False, 'K_hd [s] (eq. 5.8).'),
+    SearchParameter('feedback_knee_position_gain', 0.0, 2.0, False, 'K_kp (eq. 5.9).'),
+    SearchParameter('feedback_knee_velocity_gain', 0.0, 0.3, False, 'K_kd [s] (eq. 5.9).'),
+    SearchParameter('feedback_velocity_time_constant', 0.0, 0.04, False,
+                    'T [s]: low-pass on the fed-back joint velocities, as for the Matsuoka '
+                    'CPG.'),
+)
+"""The Van der Pol CPG's searched numbers. The controller is not searched: it is the base
+preset's (gait_search --base default: the Matsuoka default's gains, found under a real
+robot's timing), so the two CPGs drive the same controller."""
+
+VDP_FIXED_CPG: dict[str, Any] = {'model': 'van_der_pol', 'vdp_amplitude_scale_hip': 2.0,
+                                 'vdp_amplitude_scale_knee': 1.0, 'vdp_drive_hip': 0.0,
+                                 'vdp_drive_knee': 0.0, 'output_gain_hip': 1.0,
+                                 'output_gain_knee': 1.0}
+"""CPG values every Van der Pol trial uses: Table A.1's rho (with the mapped ranges searched
+they only set the unit of x), no drives q (a constant q shifts the centre of x by q / g^2,
+which the output offsets set directly) and unit output gains (the ranges set the amplitude)."""
+
+_VDP_DIRECT = ('vdp_angular_frequency_hip', 'vdp_damping_hip', 'vdp_damping_knee',
+               'vdp_coupling_left_right_hip', 'vdp_coupling_hip_knee',
+               'vdp_coupling_left_right_knee', 'output_offset_hip', 'output_offset_knee',
+               'feedback_hip_position_gain', 'feedback_hip_velocity_gain',
+               'feedback_knee_position_gain', 'feedback_knee_velocity_gain',
+               'feedback_velocity_time_constant')
+
+
+def vdp_cpg_from_search_point(values: Mapping[str, float]) -> tuple[dict[str, Any], dict]:
+    """The cpg_node parameters of a Van der Pol search point (no probe: every point
+    oscillates from its initial state, eq. A.1-A.4)."""
+    cpg = dict(VDP_FIXED_CPG)
+    for name in _VDP_DIRECT:
+        cpg[name] = float(values[name])
+    cpg['vdp_angular_frequency_knee'] = (float(values['vdp_angular_frequency_hip'])
+                                         * float(values['vdp_knee_frequency_ratio']))
+    for joint in ('hip', 'knee'):
+        half = float(values[f'vdp_{joint}_half_range_rad'])
+        cpg[f'vdp_{joint}_angle_min'], cpg[f'vdp_{joint}_angle_max'] = -half, half
+    cpg['standing_hip_angle'] = cpg['output_offset_hip']
+    cpg['standing_knee_angle'] = cpg['output_offset_knee']
+    return cpg, {}
+
+
+def vdp_search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
+    """The point of VDP_SEARCH_SPACE closest to a Van der Pol preset's CPG (clipped into the
+    ranges): its mapped ranges are read as a half-range about an offset (the preset's offset
+    plus gain times the range's centre)."""
+    cpg = {name: spec.default for name, spec in PARAMETER_SPECS.items()}
+    cpg.update(preset.get(CPG, {}))
+    if cpg['model'] != 'van_der_pol':
+        raise ValueError(f"the preset's CPG is {cpg['model']!r}, not van_der_pol")
+    point = {name: float(cpg[name]) for name in _VDP_DIRECT}
+    point['vdp_knee_frequency_ratio'] = (float(cpg['vdp_angular_frequency_knee'])
+                                         / float(cpg['vdp_angular_frequency_hip']))
+    for joint in ('hip', 'knee'):
+        low, high = float(cpg[f'vdp_{joint}_angle_min']), float(cpg[f'vdp_{joint}_angle_max'])
+        gain = float(cpg[f'output_gain_{joint}'])
+        point[f'vdp_{joint}_half_range_rad'] = 0.5 * abs(gain) * (high - low)
+        point[f'output_offset_{joint}'] += gain * 0.5 * (low + high)
+    return {p.name: min(max(point[p.name], p.low), p.high) for p in VDP_SEARCH_SPACE}
+
+
+@dataclasses.dataclass(frozen=True)
+class Space:
+    """One CPG model's search space: its numbers and version, the CPG values every trial
+    fixes, how a point becomes CPG parameters (and the probe's measurements) and a preset a
+    point, and how each derived CPG value follows from the point (for the preset's comments)."""
+
+    model: str
+    version: int
+    parameters: tuple[SearchParameter, ...]
+    fixed_cpg: Mapping[str, Any]
+    cpg_of: Callable[[Mapping[str, float]], tuple[dict[str, Any], dict]]
+    point_of: Callable[[Mapping[str, Mapping[str, Any]]], dict[str, float]]
+    derived: Mapping[str, str]
+
+    @functools.cached_property
+    def by_name(self) -> dict[str, SearchParameter]:
+        return {p.name: p for p in self.parameters}
+
+    def overrides(self, values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
+        """Node parameters {node: {name: value}} of one point (trial params); the controller
+        keys the point lacks keep the base's values (apply_overrides)."""
+        cpg, _ = self.cpg_of(values)
+        return {CPG: cpg, CONTROLLER: controller_from_search_point(values)}
+
+
+_PD_DERIVED = {**{f'{prefix}_kp': f'I w^2, w = {prefix}_bandwidth (pd_gains)'
+                  for prefix in PD_JOINTS},
+               **{f'{prefix}_kd': f'2 zeta I w, zeta = {prefix}_damping_ratio'
+                  for prefix in PD_JOINTS}}
+
+MATSUOKA = Space('matsuoka', SEARCH_SPACE_VERSION, SEARCH_SPACE, FIXED_CPG,
+                 cpg_from_search_point, search_point_from_preset, {
+                     'tau_membrane': 'from cpg_frequency_hz (probe)',
+                     'tau_adaptation': 'adaptation_time_ratio * tau_membrane',
+                     'output_gain_hip': 'from hip_amplitude_rad (probe)',
+                     'output_gain_knee': 'from knee_amplitude_rad (probe)',
+                     'w_extensor_flexor': "w_extensor_flexor_fraction between 1 + tau/tau' "
+                                          'and 1 + beta',
+                     'standing_hip_angle': '= output_offset_hip',
+                     'standing_knee_angle': '= output_offset_knee', **_PD_DERIVED})
+VAN_DER_POL = Space('van_der_pol', VDP_SEARCH_SPACE_VERSION, VDP_SEARCH_SPACE, VDP_FIXED_CPG,
+                    vdp_cpg_from_search_point, vdp_search_point_from_preset, {
+                        'vdp_angular_frequency_knee':
+                            'vdp_knee_frequency_ratio * vdp_angular_frequency_hip',
+                        'vdp_hip_angle_min': '= -vdp_hip_half_range_rad',
+                        'vdp_hip_angle_max': '= vdp_hip_half_range_rad',
+                        'vdp_knee_angle_min': '= -vdp_knee_half_range_rad',
+                        'vdp_knee_angle_max': '= vdp_knee_half_range_rad',
+                        'standing_hip_angle': '= output_offset_hip',
+                        'standing_knee_angle': '= output_offset_knee'})
+SPACES = {space.model: space for space in (MATSUOKA, VAN_DER_POL)}
+"""The search space of each CPG model (gait_search --model)."""
 
 
 def apply_overrides(base: Mapping[str, Mapping[str, Any]],
                     overrides: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
-    """A deep copy of preset `base` with the `overrides` sections' keys replaced."""
+    """A deep copy of preset `base` with the `overrides` sections' keys replaced; a CPG of
+    another model than the base's replaces the base's CPG section (none of its values are
+    the new model's)."""
     preset = {node: dict(section) for node, section in copy.deepcopy(dict(base)).items()}
     for node, section in overrides.items():
+        if (node == CPG and 'model' in section
+                and section['model'] != preset.get(CPG, {}).get('model', 'matsuoka')):
+            preset[CPG] = {}
         preset.setdefault(node, {}).update(section)
     return preset

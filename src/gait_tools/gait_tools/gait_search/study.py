@@ -19,19 +19,20 @@ from cpg_generator.rhythm import NotOscillating
 
 from gait_tools.gait_search.scenarios import SCENARIOS
 from gait_tools.gait_search.scoring import GATE_SCENARIO, NOT_OSCILLATING_SCORE, evaluate_preset
-from gait_tools.gait_search.space import (CONTROLLER, CPG, SEARCH_SPACE, SearchParameter,
-                                          apply_overrides, controller_from_search_point,
-                                          cpg_from_search_point, pd_point)
+from gait_tools.gait_search.space import (CONTROLLER, CPG, MATSUOKA, SPACES, SearchParameter,
+                                          Space, apply_overrides, controller_from_search_point,
+                                          pd_point)
 
 
-def suggest(trial, fixed: Mapping[str, float] | None = None) -> dict[str, float]:
-    """Sample one point of SEARCH_SPACE from an optuna trial; the names in `fixed` keep their
+def suggest(trial, fixed: Mapping[str, float] | None = None,
+            space: Space = MATSUOKA) -> dict[str, float]:
+    """Sample one point of `space` from an optuna trial; the names in `fixed` keep their
     value there (a one-value range, so the trial's params hold the whole point)."""
     fixed = fixed or {}
     return {p.name: (trial.suggest_float(p.name, fixed[p.name], fixed[p.name])
                      if p.name in fixed else
                      trial.suggest_float(p.name, p.low, p.high, log=p.log))
-            for p in SEARCH_SPACE}
+            for p in space.parameters}
 
 
 class Objective:
@@ -39,8 +40,9 @@ class Objective:
 
     def __init__(self, base: Mapping[str, Mapping[str, Any]], scenario_names: Sequence[str],
                  duration_s: float, fixed: Mapping[str, float] | None = None,
-                 run: str | None = None):
+                 run: str | None = None, model: str = MATSUOKA.model):
         self.base = base
+        self.model = model   # the space by name: the objective is pickled to the workers
         self.run = run   # the invocation's tag on each of its trials (see run_tag)
         self.fixed = dict(fixed or {})
         self.scenarios = [SCENARIOS[name].with_duration(duration_s) for name in scenario_names]
@@ -49,13 +51,15 @@ class Objective:
     def __call__(self, trial) -> float:
         if self.run:
             trial.set_user_attr('run', self.run)
-        values = suggest(trial, self.fixed)
+        space = SPACES[self.model]
+        values = suggest(trial, self.fixed, space)
         try:
-            cpg, probe = cpg_from_search_point(values)
+            cpg, probe = space.cpg_of(values)
         except NotOscillating as exc:
             trial.set_user_attr('not_oscillating', str(exc))
             return NOT_OSCILLATING_SCORE
-        trial.set_user_attr('probe', probe)
+        if probe:
+            trial.set_user_attr('probe', probe)
         preset = apply_overrides(self.base, {CPG: cpg,
                                              CONTROLLER: controller_from_search_point(values)})
         result = evaluate_preset(preset, self.scenarios, self.duration_s)
@@ -138,12 +142,13 @@ a local search around a walking point needs the evolution strategy; with a step 
 5.1.)"""
 
 
-def cmaes_start(point: Mapping[str, float], fixed: Mapping[str, float]) -> dict[str, float]:
+def cmaes_start(point: Mapping[str, float], fixed: Mapping[str, float],
+                space: Space = MATSUOKA) -> dict[str, float]:
     """CMA-ES's first mean: `point`'s searched values (the names not in `fixed`), each name
     the point lacks at the middle of its range (geometric for log ranges)."""
     def middle(p: SearchParameter) -> float:
         return math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high)
-    return {p.name: float(point.get(p.name, middle(p))) for p in SEARCH_SPACE
+    return {p.name: float(point.get(p.name, middle(p))) for p in space.parameters
             if p.name not in fixed}
 
 
@@ -185,6 +190,7 @@ class WorkerJob:
     fixed: dict
     x0: dict | None = None  # where CMA-ES starts (the warm-start point's searched values)
     run: str | None = None  # the invocation's tag on each of its trials (run_tag)
+    model: str = MATSUOKA.model  # the CPG model whose space is searched (SPACES)
 
 
 def run_tag(started: float) -> str:
@@ -229,14 +235,16 @@ def run_worker(job: WorkerJob) -> int:
             return 0
     if job.trials <= 0:
         return 0
-    study.optimize(Objective(job.base, job.scenarios, job.duration_s, job.fixed, job.run),
+    study.optimize(Objective(job.base, job.scenarios, job.duration_s, job.fixed, job.run,
+                             job.model),
                    n_trials=job.trials,
                    timeout=timeout, callbacks=[_progress_callback(job)])
     return 0
 
 
-def warm_start_points(storage, study_name: str, count: int) -> list[dict[str, float]]:
-    """The `count` best complete trials of another study as points of SEARCH_SPACE.
+def warm_start_points(storage, study_name: str, count: int,
+                      space: Space = MATSUOKA) -> list[dict[str, float]]:
+    """The `count` best complete trials of another study as points of `space`.
 
     Values are clipped into the current ranges; PD gains searched as kp and kd (before v10)
     are converted (pd_point); parameters the other study lacks are left to the sampler. Raises
@@ -251,7 +259,7 @@ def warm_start_points(storage, study_name: str, count: int) -> list[dict[str, fl
     for trial in complete:
         params = {**pd_point(trial.params), **trial.params}
         points.append({p.name: min(max(float(params[p.name]), p.low), p.high)
-                       for p in SEARCH_SPACE if p.name in params})
+                       for p in space.parameters if p.name in params})
     return points
 
 
