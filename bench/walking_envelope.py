@@ -51,6 +51,7 @@ from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools.robot_timing import LoopTiming, ModelError
+from gait_tools.thesis_report import SLOPE_TERMS
 
 THESIS_STIFFNESS = ModelError().ground_stiffness
 CPG, CONTROLLER = 'cpg_node', 'posture_controller_node'
@@ -190,13 +191,6 @@ def build_cases(preset: str, quick: bool) -> list[Case]:
     return cases + robot_cases(preset, level_s) + ([] if quick else ablation_cases(preset))
 
 
-SLOPE_TERMS = {
-    'uphill flexion': ('uphill_hip_flexion_gain', 'uphill_knee_flexion_gain'),
-    'heading hold': ('heading_gain',),
-    'ground pitch adaptation': ('ground_pitch_adaptation',),
-    'slope lean': ('slope_lean_gain',),
-}
-"""The posture controller's terms beyond the thesis that act on a slope (0 in the thesis)."""
 HIP_FEEDBACK_GAINS = (1.0, 1.5, 2.0, 4.0)
 """K_hp (eq. 5.8) values tried on the V besides the preset's own."""
 

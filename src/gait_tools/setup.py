@@ -25,6 +25,7 @@ setup(
             'topic_echo = gait_tools.topic_echo:main',
             'bag_info = gait_tools.bag_info:main',
             'composed_graph = gait_tools.composed_graph:main',
+            'thesis_report = gait_tools.thesis_report:main',
         ],
     },
 )

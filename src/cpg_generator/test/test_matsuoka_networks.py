@@ -108,7 +108,11 @@ def test_oscillating_set_gives_no_warning():
 
 @pytest.mark.parametrize('tau_prime', [10.0, 8.0, 4.0, 2.0])
 def test_eq_4_6_predicts_step_response_oscillation(tau_prime):
-    """Fig. 4.1: tau 1, beta 2. An undershoot below the final value is the oscillation."""
+    """Fig. 4.1: tau 1, beta 2. An undershoot below the final value is the oscillation.
+
+    This follows eq. 4.6, not the thesis' text, which calls tau' = 8 over-damped: eq. 4.6
+    fails there (49 < 64) and the response dips 0.1 % of its peak below its final value
+    (thesis_report's Fig. 4.1 verdict says the same)."""
     neuron = MatsuokaNeuron(tau=1.0, tau_adaptation=tau_prime, adaptation_gain=2.0)
     _, y = neuron.step_response(80.0, 0.01)
     final = y[-1]

@@ -155,13 +155,18 @@ def _in(t, lo, hi):
     return (t >= lo - 1e-12) & (t <= hi + 1e-12)
 
 
-def fig_joint_panels(a, field, unit, title, path):
+JOINT_PANELS = (('hip_pitch', 'hip'), ('knee', 'knee'), ('ankle_pitch', 'ankle'))
+"""The sagittal joints drawn (joint name suffix, label), one row each."""
+
+
+def fig_joint_panels(a, field, unit, title, path, joints=JOINT_PANELS):
+    """`field` ('effort' or 'position') of both legs, one row per joint of `joints`, in the
+    time windows (the thesis' Fig. 5.10-5.15 are one joint each)."""
     windows = time_windows(float(a['t'][0]), float(a['t'][-1]))
-    fig, axes = _windowed_axes(3, windows, 7)
+    fig, axes = _windowed_axes(len(joints), windows, 1.0 + 2.0 * len(joints))
     for column, (_, lo, hi) in enumerate(windows):
         keep = _in(a['t'], lo, hi)
-        for ax, (joint, name) in zip(axes[:, column], (('hip_pitch', 'hip'), ('knee', 'knee'),
-                                                       ('ankle_pitch', 'ankle'))):
+        for ax, (joint, name) in zip(axes[:, column], joints):
             _legs(ax, a['t'][keep], a[field][keep], joint, unit)
             ax.set_title(f'{name} {title}', fontsize=10)
     fig.tight_layout()

@@ -213,8 +213,10 @@ class ClosedLoop:
 
         Returns the summary of gait_tools.metrics.summary; with `record`, also 'trace':
         per tick, time, joint positions/velocities/efforts (efforts: the torque that acted
-        in the period before), CPG targets, the controller's command, trunk position,
-        orientation (quaternion x y z w) and pitch.
+        in the period before), CPG targets, the CPG's neuron outputs y_e, y_f and frequency
+        estimate, the controller's command, the feet's normal forces, trunk position,
+        orientation (quaternion x y z w) and pitch (gait_tools.series.WalkSeries.from_trace
+        makes it the series of a recorded walk).
         """
         if not (math.isfinite(duration_s) and 0 < duration_s <= MAX_DURATION_S):
             raise ValueError(f'duration={duration_s} s out of range (0, {MAX_DURATION_S:g}]')
@@ -271,7 +273,7 @@ class ClosedLoop:
             trunk_x[n] = sim.trunk_position[0]
             hip_target[n] = targets[0]
             if trace is not None:
-                trace.store(n, t_ns, sim, targets, pitch, torques)
+                trace.store(n, t_ns, sim, targets, pitch, torques, cpg)
             if fell or n == ticks:
                 break
             if push_tick is not None and n == push_tick:
@@ -325,8 +327,13 @@ class _Trace:
         self.trunk = np.zeros((size, 3))
         self.trunk_orientation = np.zeros((size, 4))
         self.pitch = np.zeros(size)
+        self.y_extensor = np.zeros((size, len(CPG_JOINT_NAMES)))
+        self.y_flexor = np.zeros((size, len(CPG_JOINT_NAMES)))
+        self.cpg_frequency = np.zeros(size)
+        self.left_force = np.zeros(size)
+        self.right_force = np.zeros(size)
 
-    def store(self, n, t_ns, sim, targets, pitch, commands):
+    def store(self, n, t_ns, sim, targets, pitch, commands, cpg):
         self.time_ns[n] = t_ns
         self.positions[n] = sim.joint_positions
         self.velocities[n] = sim.joint_velocities
@@ -336,6 +343,11 @@ class _Trace:
         self.trunk[n] = sim.trunk_position
         self.trunk_orientation[n] = sim.trunk_orientation
         self.pitch[n] = pitch
+        self.y_extensor[n] = cpg.y_extensor
+        self.y_flexor[n] = cpg.y_flexor
+        self.cpg_frequency[n] = cpg.frequency_hz
+        self.left_force[n] = sim.left_foot_wrench[2]
+        self.right_force[n] = sim.right_foot_wrench[2]
 
     def arrays(self, used: int) -> dict[str, np.ndarray]:
         return {name: value[:used] for name, value in vars(self).items()}

@@ -52,6 +52,26 @@ class WalkSeries:
     salvage_notes: list = dataclasses.field(default_factory=list)
     """With read_walk(salvage=True): where each MCAP file ended early (empty: read whole)."""
 
+    @classmethod
+    def from_trace(cls, result: dict) -> WalkSeries:
+        """The series of an in-process run: `result` of gait_tools.harness.ClosedLoop.run
+        with record=True, every array one tick (the stamps are sim time, as in sync mode;
+        no wall time: the receive times are the stamps). A fall is the status of its last
+        tick, as the simulator publishes it."""
+        trace = result['trace']
+        t = trace['time_ns'] / 1e9
+        fallen = np.zeros(t.size, dtype=bool)
+        fallen[-1] = bool(result['fell'])
+        return cls(joints_t=t, joints_wall=t, position=trace['positions'],
+                   velocity=trace['velocities'], effort=trace['efforts'], targets_t=t,
+                   targets=trace['targets'], cpg_t=t, cpg_y_extensor=trace['y_extensor'],
+                   cpg_y_flexor=trace['y_flexor'], cpg_frequency=trace['cpg_frequency'],
+                   odom_t=t, trunk_position=trace['trunk'],
+                   trunk_orientation=trace['trunk_orientation'], wrench_t=t,
+                   left_force_z=trace['left_force'], right_force_z=trace['right_force'],
+                   status_t=t, fallen=fallen,
+                   fall_reason=[''] * (t.size - 1) + [result.get('fall_reason') or ''])
+
 
 def _check_topics(path, topics) -> None:
     missing = sorted(set(TOPICS) - set(topics))
