@@ -761,9 +761,11 @@ def _thesis_preset_note(d: Durations) -> str:
             f'{_walk_words(r)}, CPG {_f(r["cpg_frequency_hz"], 2)} Hz: eq. 4.21 fails (w_ef 2 '
             "< 1 + tau/tau' = 2.5), so the CPG settles and the robot stands. Without the motor "
             'torque limits (10 N m at hips and knees, 5 N m at the ankles here; the thesis '
-            f'gives none; limits raised to 1000 N m): {_walk_words(free)}. The walking figures '
-            'below use the searched default instead; docs/thesis.md lists every departure '
-            'from the text.')
+            f'gives none; limits raised to 1000 N m): {_walk_words(free)}. These two runs '
+            "update the controllers every 0.5 ms, the thesis' T_s (the preset's biped_sim_node "
+            'section); every other run of this page every 1 ms, the simulator\'s default. The '
+            'walking figures below use the searched default preset instead; docs/thesis.md '
+            'lists every departure from the text.')
 
 
 def conditions_table(presets: Sequence[str]) -> str:
