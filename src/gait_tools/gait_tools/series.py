@@ -70,7 +70,7 @@ class WalkSeries:
                    trunk_orientation=trace['trunk_orientation'], wrench_t=t,
                    left_force_z=trace['left_force'], right_force_z=trace['right_force'],
                    status_t=t, fallen=fallen,
-                   fall_reason=[''] * (t.size - 1) + [result.get('fall_reason') or ''])
+                   fall_reason=[''] * t.size)
 
 
 def _check_topics(path, topics) -> None:

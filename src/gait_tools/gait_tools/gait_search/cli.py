@@ -71,7 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--warm-start-trials', type=int, default=5)
     parser.add_argument('--warm-start-preset', default=None, metavar='PRESET',
                         help='a new study first tries the search point of this preset (name '
-                        'or file; search_point_from_preset), e.g. the current default')
+                        'or file; Space.point_of), e.g. the current default')
     parser.add_argument('--search-only', default=None, metavar='NAME,NAME,...',
                         help='search only these parameters of the space; a new study holds '
                         'the others at the point of --warm-start-preset (e.g. new gains for '
