@@ -54,6 +54,7 @@ from cpg_generator.van_der_pol import VanDerPolOscillator  # noqa: E402
 from node_support.cli import ArgumentParser  # noqa: E402
 
 from gait_tools import gait_report  # noqa: E402
+from gait_tools.gait_search.space import apply_overrides  # noqa: E402
 from gait_tools.harness import ClosedLoop, load_preset  # noqa: E402
 from gait_tools.robot_timing import ModelError  # noqa: E402
 from gait_tools.series import WalkSeries  # noqa: E402
@@ -419,19 +420,20 @@ class Run:
     terrain: TerrainSpec
 
 
-def _run(preset: Mapping[str, Mapping[str, Any]], terrain: TerrainSpec, duration: float) -> Run:
+def _walk(preset: Mapping[str, Mapping[str, Any]], terrain: TerrainSpec, duration: float,
+          model: ModelError = ModelError(), record: bool = False) -> dict:
+    """ClosedLoop.run of `preset` (a settling CPG's condition warning is the page's finding,
+    not a warning)."""
     with warnings.catch_warnings():
         warnings.simplefilter('ignore', OscillationConditionWarning)
-        result = ClosedLoop(preset, terrain).run(duration, record=True)
+        return ClosedLoop(preset, terrain, model=model).run(duration, record=record)
+
+
+def _run(preset: Mapping[str, Mapping[str, Any]], terrain: TerrainSpec, duration: float) -> Run:
+    result = _walk(preset, terrain, duration, record=True)
     series = WalkSeries.from_trace(result)
     summary, arrays = gait_report.summarize(series, terrain)
     return Run(result, series, summary, arrays, terrain)
-
-
-def _with(preset: Mapping[str, Mapping[str, Any]], node: str, **values) -> dict:
-    copy = {name: dict(section) for name, section in preset.items()}
-    copy[node].update(values)
-    return copy
 
 
 def _walk_words(r: dict) -> str:
@@ -590,9 +592,7 @@ def tonic_section(out: Path, preset_name: str, preset: Mapping, d: Durations,
                 values.update(output_gain_hip=float(cpg['output_gain_hip']) / scale,
                               output_gain_knee=float(cpg['output_gain_knee']) / scale)
             progress(f'Fig. 5.9: u0 x{scale:g}, gains {"held" if held else "not held"}')
-            with warnings.catch_warnings():
-                warnings.simplefilter('ignore', OscillationConditionWarning)
-                result = ClosedLoop(_with(preset, CPG, **values), TerrainSpec()).run(d.sweep)
+            result = _walk(apply_overrides(preset, {CPG: values}), TerrainSpec(), d.sweep)
             rows.append((scale, u, held, f_iso, result))
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for held, style in ((True, 'o-'), (False, 's--')):
@@ -692,10 +692,8 @@ def ablation_table(preset: Mapping, d: Durations,
     rows = []
     for label, names in cases:
         progress(f'the V {label}')
-        with warnings.catch_warnings():
-            warnings.simplefilter('ignore', OscillationConditionWarning)
-            r = ClosedLoop(_with(preset, CONTROLLER, **{n: 0.0 for n in names}),
-                           V_TERRAIN).run(d.v)
+        r = _walk(apply_overrides(preset, {CONTROLLER: {n: 0.0 for n in names}}), V_TERRAIN,
+                  d.v)
         seg = _segments(r)
         down, up = seg.get('down', {}), seg.get('up', {})
         crossed = _climbs(r, up)
@@ -750,13 +748,12 @@ def _thesis_preset_note(d: Durations) -> str:
     """The thesis' own parameters on the robot: Tables 5.2 and 5.3 verbatim, and once more
     without the motors' torque limits (the thesis gives none)."""
     thesis = load_preset('thesis')
-    unlimited = _with(thesis, CONTROLLER, **{f'{joint}_torque_limit': 1000.0 for joint in (
-        'hip', 'knee', 'ankle', 'hip_roll', 'ankle_roll')})
-    unlimited['biped_sim_node'] = {'torque_limits': [1000.0] * len(JOINT_NAMES)}
-    with warnings.catch_warnings():
-        warnings.simplefilter('ignore', OscillationConditionWarning)
-        r = ClosedLoop(thesis, TerrainSpec()).run(d.thesis)
-        free = ClosedLoop(unlimited, TerrainSpec()).run(d.thesis)
+    unlimited = apply_overrides(thesis, {
+        CONTROLLER: {f'{joint}_torque_limit': 1000.0
+                     for joint in ('hip', 'knee', 'ankle', 'hip_roll', 'ankle_roll')},
+        'biped_sim_node': {'torque_limits': [1000.0] * len(JOINT_NAMES)}})
+    r = _walk(thesis, TerrainSpec(), d.thesis)
+    free = _walk(unlimited, TerrainSpec(), d.thesis)
     return (f'Tables 5.2 and 5.3 verbatim (`gait_eval --preset thesis --duration {d.thesis:g}`): '
             f'{_walk_words(r)}, CPG {_f(r["cpg_frequency_hz"], 2)} Hz: eq. 4.21 fails (w_ef 2 '
             "< 1 + tau/tau' = 2.5), so the CPG settles and the robot stands. Without the motor "
@@ -773,11 +770,12 @@ def conditions_table(presets: Sequence[str]) -> str:
     preset's CPG, those that fail included (cpg_generator.conditions)."""
     rows = []
     for name in dict.fromkeys(presets):
-        if load_preset(name)[CPG].get('model', 'matsuoka') != 'matsuoka':
+        cpg = load_preset(name)[CPG]
+        if cpg.get('model', 'matsuoka') != 'matsuoka':
             continue
         with warnings.catch_warnings():
             warnings.simplefilter('ignore', OscillationConditionWarning)
-            conditions = create_cpg(load_preset(name)[CPG]).conditions
+            conditions = create_cpg(cpg).conditions
         failed = [key for key, entry in conditions.items() if not entry['holds']]
         rows.append(f'<tr><td>{html.escape(name)}</td><td>{len(conditions) - len(failed)} of '
                     f'{len(conditions)}</td><td>{html.escape(", ".join(failed) or "none")}'
@@ -794,10 +792,8 @@ def ground_table(presets: Sequence[str], d: Durations,
     for name in dict.fromkeys(presets):
         for ground in GROUND_MODELS:
             progress(f'preset {name}, ground_model {ground}, {d.level:g} s')
-            with warnings.catch_warnings():
-                warnings.simplefilter('ignore', OscillationConditionWarning)
-                r = ClosedLoop(load_preset(name), TerrainSpec(),
-                               model=ModelError(ground_model=ground)).run(d.level)
+            r = _walk(load_preset(name), TerrainSpec(), d.level,
+                      model=ModelError(ground_model=ground))
             rows.append(f'<tr><td>{html.escape(name)}</td><td>{ground}</td>'
                         f'<td>{html.escape(_walk_words(r))}</td><td>{_f(r["stride_cv"])}</td>'
                         f'<td>{_f(r["cpg_frequency_hz"], 2)}</td></tr>')
