@@ -24,7 +24,9 @@ MODELS = ('matsuoka', 'van_der_pol')
 #: Each step draws its angles and rates within one of these magnitudes [rad, rad/s], so that
 #: plausible steps are common and absurd ones still come up.
 MAGNITUDES = (3.0, 3.0, 1e3, 1e300)
-step_dt = st.one_of(st.floats(0.0, 0.005), st.floats(0.0, MAX_STEP_DT))   # <= 500 substeps
+#: One step in LONG_STEP_ODDS draws its dt up to MAX_STEP_DT (up to 500 substeps), the others
+#: up to 5 ms: long steps are covered (about 200 in a run) without making most of the run's time.
+LONG_STEP_ODDS = 10
 STATE_FIELDS = ('u_extensor', 'u_flexor', 'v_extensor', 'v_flexor', 'y_extensor', 'y_flexor',
                 'feedback_extensor', 'feedback_flexor', 'targets')
 
@@ -58,7 +60,9 @@ def steps(draw):
         change = (name, draw(in_range(PARAMETER_SPECS[name])))
     bound = draw(st.sampled_from(MAGNITUDES))
     joint_value = st.floats(-bound, bound)
-    return (change, draw(step_dt), draw(st.lists(joint_value, min_size=4, max_size=4)),
+    dt = draw(st.floats(0.0, MAX_STEP_DT) if draw(st.integers(1, LONG_STEP_ODDS)) == 1
+              else st.floats(0.0, 0.005))
+    return (change, dt, draw(st.lists(joint_value, min_size=4, max_size=4)),
             draw(st.lists(joint_value, min_size=4, max_size=4)), draw(st.booleans()),
             draw(st.booleans()))
 
