@@ -23,6 +23,7 @@ from ros_helpers import (NODE_EXECUTABLES, descendants, left_running, processes_
 from biped_sim.terrain import TerrainSpec
 from gait_tools.bag import GRAPH_TOPICS, bag_summary, read_messages
 from gait_tools.gait_eval import DEFAULT_PRESET
+from gait_tools.gait_report import FIGURES
 from gait_tools.harness import ClosedLoop, load_preset
 from gait_tools.series import read_walk
 
@@ -58,7 +59,9 @@ def graph_run(tmp_path_factory):
         pytest.fail('graph tests need ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a private '
                     'ROS_DOMAIN_ID; run them through scripts/test')   # as conftest's ros_env
     out = tmp_path_factory.mktemp('walk') / 'run'
-    result = walk(env, out, '--duration', str(GRAPH_SECONDS))
+    # The video is left out (about 1 s per second of walk): test_walk_options' short walks
+    # and test_video check it.
+    result = walk(env, out, '--duration', str(GRAPH_SECONDS), '--no-video')
     assert result.returncode == 0, result.stderr[-3000:]
     return out, result
 
@@ -148,10 +151,10 @@ def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run
             (topic, summary['topics'][topic]['count'], stalls[:3])
         if topic != '/effort_controller/commands':
             assert sorted(stamps[topic]) == expected_ns, (topic, stalls[:3])
-    for name in ('index.html', 'summary.json', 'neural_activity.png', 'torques.png',
-                 'joint_angles.png', 'hip_phase_portraits.png', 'body_velocity.png',
-                 'cpg_frequency.png', 'stick_diagram.png'):
+    page = (out / 'report' / 'index.html').read_text()
+    for name, _ in FIGURES:
         assert (out / 'report' / name).stat().st_size > 0, name
+        assert f'src="{name}"' in page, name
     report = json.loads((out / 'report' / 'summary.json').read_text())
     harness = ClosedLoop(load_preset(DEFAULT_PRESET), TerrainSpec()).run(GRAPH_SECONDS)
     assert report['fell'] is False, f"the report says the robot fell at {report['fall_time_s']} s"

@@ -158,9 +158,10 @@ def test_realtime_walks_at_a_3_ms_period_unless_told_otherwise():
                  ['control_period']) == 0.005
 
 
-@pytest.mark.parametrize('seconds', [0.1, 1.0, 3.0])
+@pytest.mark.parametrize('seconds', [0.1, 1.0])
 def test_a_short_walk_ends_with_the_whole_report(ros_env, tmp_path, seconds):
     # 1 s is a run whose stick diagram has 13 frames (one every 0.08 s): it crashed the report.
+    # A walk of normal length and its report: test_walk's 10 s graph run.
     out = tmp_path / 'run'
     result = walk(ros_env, '--out', str(out), '--duration', str(seconds))
     assert result.returncode == 0, result.stderr[-3000:]
@@ -173,3 +174,8 @@ def test_a_short_walk_ends_with_the_whole_report(ros_env, tmp_path, seconds):
     for name, _ in FIGURES:
         assert (out / 'report' / name).stat().st_size > 0
         assert f'src="{name}"' in page
+    # the video, or (no OpenGL backend) the line saying why there is none
+    if 'src="walk.mp4"' in page:
+        assert (out / 'report' / 'walk.mp4').stat().st_size > 0
+    else:
+        assert 'no video:' in page, result.stderr[-2000:]
