@@ -204,7 +204,7 @@ def bag_timing(bag, skip_s=1.0):
     rtf = (stamps[keep][-1] - stamps[keep][0]) / (recvs[keep][-1] - recvs[keep][0])
     ticks_per_s = (keep.sum() - 1) / ((recvs[keep][-1] - recvs[keep][0]) * 1e-9)
     commands = np.sort(np.array(commands, dtype=float))
-    hop1, hop2, hop3, state_to_command, late, periods = [], [], [], [], 0, 0
+    hop1, hop2, hop3 = [], [], []
     for k in range(len(stamps) - 1):
         if not keep[k]:
             continue  # start-up: excluded like the RTF
@@ -213,23 +213,17 @@ def bag_timing(bag, skip_s=1.0):
         j = np.searchsorted(commands, after)
         if j == len(commands):
             break
-        periods += 1
-        late += commands[j] > recvs[k + 1]
         if target is not None:
             hop1.append(target - recvs[k])
             hop2.append(commands[j] - target)
         hop3.append(recvs[k + 1] - commands[j])
-        state_to_command.append(commands[j] - recvs[k])
-    late = float(late) / max(1, periods)
 
     def pct(values):
         values = np.asarray(values, dtype=float) * 1e-3
         return (float(np.percentile(values, 50)), float(np.percentile(values, 99))) \
             if values.size else (float('nan'), float('nan'))
     return {'rtf': float(rtf), 'ticks_per_s': float(ticks_per_s), 'sim_to_cpg': pct(hop1),
-            'cpg_to_controller': pct(hop2), 'controller_to_sim': pct(hop3),
-            'state_to_command': pct(state_to_command),
-            'late_fraction': late}
+            'cpg_to_controller': pct(hop2), 'controller_to_sim': pct(hop3)}
 
 
 def preset_with_period(preset, period, directory):
@@ -359,12 +353,19 @@ def main(argv=None) -> int:
                 '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
                  executor=executor, control_period=0.001)
-        rt = bag_timing(Path(tmp) / 'rt' / 'bag')
-        row('   the main job (recorder too): loop rate [ticks/s]', f"{rt['ticks_per_s']:,.0f}")
-        row('   periods with a late command [%] (from the bag)',
-            f"{100 * rt['late_fraction']:.2f}")
-        row('   command latency p50 / p99 [ms] (recorder: state received to command received)',
-            '{:.2f} / {:.2f}'.format(*(v / 1e3 for v in rt['state_to_command'])))
+        # The simulator's own counts, as for the three nodes: the recorder's receive times
+        # are no clock for a latency here (on a loaded machine its /joint_states reader fell
+        # half a second behind its /cpg/joint_targets reader, so state-to-command came out
+        # negative)
+        rt = log_timing(Path(tmp) / 'rt')
+        row('   the main job (recorder too): periods stepped without a fresh command [%]',
+            f"{100 * rt['late_fraction']:.2f}", '< 1')
+        row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
+        if 'command_latency_ms' in rt:
+            row('   command latency p50 / p99 [ms] (state published to command received)',
+                '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
+        row('   states recorded per second of wall time',
+            f"{bag_timing(Path(tmp) / 'rt' / 'bag')['ticks_per_s']:,.0f}")
         per_min, workers = search_throughput(args.preset, args.search_seconds)
         row(f'5. search: 10 s rollouts per minute ({workers} workers)', f'{per_min:.0f}',
             '>= 100')
