@@ -4,7 +4,7 @@
     source scripts/env.sh
     python bench/shutdown_cycles.py [--cycles 2000] [--modes sync,realtime]
                                     [--executors events,single] [--limit-s 10]
-                                    [--domain-id N] [--out DIR]
+                                    [--stacks-after-s S] [--domain-id N] [--out DIR]
 
 Each cycle starts recorder_node, cpg_node, posture_controller_node and biped_sim_node (through
 scripts/run, as scripts/walk does; the next mode and executor of the lists in turn, the
@@ -15,7 +15,10 @@ each exit. A node still running --limit-s after the signal is killed and counted
 Prints a progress line every 50 cycles, then per node the exit statuses, the worst and the
 99th-percentile exit time, the count of deadline exits (the node's teardown hit
 node_support.executor's deadline: a `teardown stuck in ...` line) and of hangs. Ctrl-C stops
-after the cycle in progress and prints the table for the cycles done.
+after the cycle in progress and prints the table for the cycles done. With --stacks-after-s S
+a node still running S s after the signal is stopped (SIGSTOP), gdb writes every thread's native
+stack into gdb_<node>.txt in the cycle's log folder, and the node is let go on (SIGCONT): what
+a stuck teardown is doing, before its deadline ends it (docs/reliability.md).
 
 Exit status: 0 when every node of every cycle exited 0 within the limit (a deadline exit is
 such an exit: counted and its logs kept, not a failure); 1 otherwise; 2 for bad arguments.
@@ -62,8 +65,21 @@ def node_args(name: str, mode: str, bag: Path) -> list[str]:
     return args
 
 
+def native_stacks(pid: int, out: Path) -> None:
+    """Every thread's native stack of process `pid` into `out` (gdb, the process stopped
+    meanwhile)."""
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        with open(out, 'w') as stream:
+            subprocess.run(['gdb', '-p', str(pid), '-batch', '-ex', 'info threads',
+                            '-ex', 'thread apply all bt'], stdout=stream,
+                           stderr=subprocess.STDOUT, timeout=120)
+    finally:
+        os.kill(pid, signal.SIGCONT)
+
+
 def cycle(k: int, mode: str, executor: str, env: dict, work: Path, limit_s: float,
-          rng: random.Random) -> dict:
+          rng: random.Random, stacks_after_s: float | None = None) -> dict:
     """One start-and-SIGINT cycle; returns {node: (status or None if hung, exit time [s],
     deadline exit)} and whether the loop started."""
     env = dict(env, NODE_SUPPORT_EXECUTOR=executor)
@@ -91,11 +107,16 @@ def cycle(k: int, mode: str, executor: str, env: dict, work: Path, limit_s: floa
             proc.send_signal(signal.SIGINT)
     results = {}
     pending = dict(procs)
+    dumped = set()
     while pending and time.monotonic() - sent < limit_s:
         for name, proc in list(pending.items()):
             if proc.poll() is not None:
                 results[name] = [proc.returncode, time.monotonic() - sent]
                 del pending[name]
+            elif (stacks_after_s is not None and name not in dumped
+                  and time.monotonic() - sent > stacks_after_s):
+                dumped.add(name)   # its exit time then includes the dump
+                native_stacks(proc.pid, folder / f'gdb_{name}.txt')
         time.sleep(0.005)
     for name, proc in pending.items():
         proc.kill()
@@ -103,7 +124,7 @@ def cycle(k: int, mode: str, executor: str, env: dict, work: Path, limit_s: floa
         results[name] = [None, limit_s]
     for name, result in results.items():
         result.append(DEADLINE_LINE in logs[name].read_text(errors='replace'))
-    clean = started and all(status == 0 and not deadline
+    clean = started and not dumped and all(status == 0 and not deadline
                             for status, _, deadline in results.values())   # logs kept else
     if clean:
         shutil.rmtree(folder)
@@ -134,6 +155,9 @@ def main(argv=None) -> int:
     parser.add_argument('--executors', default='events,single')
     parser.add_argument('--limit-s', type=float, default=10.0,
                         help='a node still running this long after SIGINT is hung (10)')
+    parser.add_argument('--stacks-after-s', type=float, default=None,
+                        help='dump the native stacks (gdb) of a node still running this long '
+                             'after SIGINT (none)')
     parser.add_argument('--domain-id', type=int, default=60 + os.getpid() % 40)
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--out', default=None, help='keep the logs of failed cycles here')
@@ -142,9 +166,13 @@ def main(argv=None) -> int:
     executors = args.executors.split(',')
     if args.cycles < 1 or not set(modes) <= {'sync', 'realtime'} \
             or not set(executors) <= {'events', 'single'} or not args.limit_s > 0 \
-            or not 1 <= args.domain_id <= 101:
+            or not 1 <= args.domain_id <= 101 \
+            or not (args.stacks_after_s is None or 0 < args.stacks_after_s < args.limit_s):
         parser.error('need --cycles >= 1, --modes from sync,realtime, --executors from '
-                     'events,single, --limit-s > 0, --domain-id in [1, 101]')
+                     'events,single, --limit-s > 0, --domain-id in [1, 101], '
+                     '--stacks-after-s in (0, --limit-s)')
+    if args.stacks_after_s is not None and shutil.which('gdb') is None:
+        parser.error('--stacks-after-s needs gdb on the PATH')
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                ROS_DOMAIN_ID=str(args.domain_id), PYTHONUNBUFFERED='1')
     work = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix='shutdown_cycles_'))
@@ -163,7 +191,7 @@ def main(argv=None) -> int:
             print('shutdown_cycles: interrupted; the cycles done so far:', flush=True)
             break
         mode, executor = configs[k % len(configs)]
-        record = cycle(k, mode, executor, env, work, args.limit_s, rng)
+        record = cycle(k, mode, executor, env, work, args.limit_s, rng, args.stacks_after_s)
         record['config'] = (mode, executor)
         records.append(record)
         if not record['started'] or any(s != 0 or d for s, _, d in record['results'].values()):

@@ -160,7 +160,10 @@ class Teardown:
     """The end of a node's process, under one deadline: destroy the node, shut rclpy down, exit.
 
     rcl/rmw can hang while a node is destroyed (about one shutdown in 600 on this machine,
-    with either executor, in rclpy's ``destroy_when_not_in_use`` with the GIL held). By then nothing
+    with either executor, in rclpy's ``destroy_when_not_in_use`` with the GIL held: Fast DDS's
+    ``DomainParticipant::set_listener``, as rmw destroys the participant, waits for a discovery
+    callback of a departing peer's endpoint that is itself blocked on a lock;
+    docs/reliability.md has the stacks). By then nothing
     is left to save: the spin has stopped and the node's data is closed. So the steps run
     under one deadline of `limit_s`: past it, a watchdog thread prints one line,
     ``<node>: teardown stuck in <step> for <limit_s> s; exiting with status <status>``, and

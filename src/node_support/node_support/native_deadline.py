@@ -1,7 +1,8 @@
 """A deadline that ends the process with a chosen status even while a thread holds the GIL.
 
 A Python watchdog thread cannot run while C++ code holds the GIL (rclpy's
-``Node.destroy_node`` has been seen to spin in ``destroy_when_not_in_use`` that way). POSIX
+``Node.destroy_node`` has been seen to spin in ``destroy_when_not_in_use`` that way: Fast DDS's
+participant waiting for a discovery callback as rmw destroys it, docs/reliability.md). POSIX
 timers with ``SIGEV_THREAD`` notification call a C function in a thread of their own, with one
 argument, and need no Python: at the deadline ``puts(message)``, then ``fflush(NULL)``, then
 ``_exit(status)`` run from such timers (glibc's ``timer_create``, through ctypes). The message
