@@ -128,7 +128,7 @@ def cycle(k: int, mode: str, executor: str, env: dict, work: Path, limit_s: floa
                             for status, _, deadline in results.values())   # logs kept else
     if clean:
         shutil.rmtree(folder)
-    return {'results': results, 'started': started, 'folder': folder}
+    return {'results': results, 'started': started, 'folder': folder, 'dumped': sorted(dumped)}
 
 
 def table(records: list[dict]) -> list[str]:
@@ -194,12 +194,14 @@ def main(argv=None) -> int:
         record = cycle(k, mode, executor, env, work, args.limit_s, rng, args.stacks_after_s)
         record['config'] = (mode, executor)
         records.append(record)
-        if not record['started'] or any(s != 0 or d for s, _, d in record['results'].values()):
-            # a failure, or a teardown that hit its deadline (reported, kept, not a failure)
+        if not record['started'] or record['dumped'] \
+                or any(s != 0 or d for s, _, d in record['results'].values()):
+            # a failure, a teardown that hit its deadline or a stack dump (reported, kept)
             print(f'cycle {k} ({mode}, {executor}): started={record["started"]} '
                   + ' '.join(f'{n}={s}/{t:.2f}s{"/deadline" if d else ""}'
                              for n, (s, t, d) in record['results'].items())
-                  + f'; logs in {record["folder"]}', flush=True)
+                  + (f'; native stacks of {", ".join(record["dumped"])}' if record['dumped']
+                     else '') + f'; logs in {record["folder"]}', flush=True)
         if (k + 1) % 50 == 0:
             worst = max(t for r in records for _, t, _ in r['results'].values())
             print(f'[{k + 1}/{args.cycles}] {time.monotonic() - start:.0f} s, worst exit so far '
