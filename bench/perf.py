@@ -282,6 +282,16 @@ def cpu_rows(row, cpu, timing) -> None:
     row('   CPU of all processes per tick [ms] (2 cores: RTF <= 2 / this)', f'{total:.2f}')
 
 
+def realtime_rows(row, rt, what: str) -> None:
+    """The simulator's realtime counts of one run (log_timing) as rows."""
+    row(f"   {what}periods stepped without a fresh command [%] (simulator's count)",
+        f"{100 * rt['late_fraction']:.2f}", '< 1')
+    row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
+    if 'command_latency_ms' in rt:
+        row('   command latency p50 / p99 [ms] (state published to command received)',
+            '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--preset', default='default')
@@ -345,25 +355,14 @@ def main(argv=None) -> int:
         rt = log_timing(Path(tmp) / 'rt_graph')
         row(f'4. realtime {args.realtime_seconds:g} s, three nodes: loop rate [ticks/s]',
             f"{rt['ticks_per_s']:,.0f}", '1000')
-        row('   periods stepped without a fresh command [%] (simulator\'s count)',
-            f"{100 * rt['late_fraction']:.2f}", '< 1')
-        row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
-        if 'command_latency_ms' in rt:
-            row('   command latency p50 / p99 [ms] (state published to command received)',
-                '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
+        realtime_rows(row, rt, '')
         run_walk(Path(tmp) / 'rt', args.realtime_seconds, args.preset, mode='realtime',
                  executor=executor, control_period=0.001)
         # The simulator's own counts, as for the three nodes: the recorder's receive times
         # are no clock for a latency here (on a loaded machine its /joint_states reader fell
         # half a second behind its /cpg/joint_targets reader, so state-to-command came out
         # negative)
-        rt = log_timing(Path(tmp) / 'rt')
-        row('   the main job (recorder too): periods stepped without a fresh command [%]',
-            f"{100 * rt['late_fraction']:.2f}", '< 1')
-        row('   of which the step itself was late [%]', f"{100 * rt['behind_fraction']:.2f}")
-        if 'command_latency_ms' in rt:
-            row('   command latency p50 / p99 [ms] (state published to command received)',
-                '{:.2f} / {:.2f}'.format(*rt['command_latency_ms']))
+        realtime_rows(row, log_timing(Path(tmp) / 'rt'), 'the main job (recorder too): ')
         row('   states recorded per second of wall time',
             f"{bag_timing(Path(tmp) / 'rt' / 'bag')['ticks_per_s']:,.0f}")
         per_min, workers = search_throughput(args.preset, args.search_seconds)
