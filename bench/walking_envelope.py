@@ -51,7 +51,7 @@ from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools.robot_timing import LoopTiming, ModelError
-from gait_tools.thesis_report import SLOPE_TERMS
+from posture_controller.parameters import slope_term_ablations
 
 THESIS_STIFFNESS = ModelError().ground_stiffness
 CPG, CONTROLLER = 'cpg_node', 'posture_controller_node'
@@ -196,16 +196,15 @@ HIP_FEEDBACK_GAINS = (1.0, 1.5, 2.0, 4.0)
 
 
 def ablation_cases(preset: str, duration_s: float = 60.0) -> list[Case]:
-    """The 10 deg V (1 m down, then up) with each slope term of SLOPE_TERMS off in turn, all
-    of them off, and other hip position feedback gains: what the slope result owes to what."""
+    """The 10 deg V (1 m down, then up) with each slope term off in turn, all of them off
+    (posture_controller.parameters.slope_term_ablations), and other hip position feedback
+    gains: what the slope result owes to what."""
     def v_case(label, overrides):
         return Case('ablation', label, preset, duration_s, 'slope_down_up', 10.0, 1.0,
                     overrides=tuple(overrides))
     cases = [v_case('the preset as it is', ())]
-    for term, names in SLOPE_TERMS.items():
-        cases.append(v_case(f'without {term}', ((CONTROLLER, n, 0.0) for n in names)))
-    cases.append(v_case('without all four', ((CONTROLLER, n, 0.0)
-                                             for names in SLOPE_TERMS.values() for n in names)))
+    for label, names in slope_term_ablations():
+        cases.append(v_case(label, ((CONTROLLER, n, 0.0) for n in names)))
     for gain in HIP_FEEDBACK_GAINS:
         cases.append(v_case(f'hip position feedback K_hp {gain:g}',
                             ((CPG, 'feedback_hip_position_gain', gain),)))

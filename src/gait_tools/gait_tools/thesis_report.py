@@ -52,6 +52,7 @@ from cpg_generator.factory import create_cpg  # noqa: E402
 from cpg_generator.matsuoka_networks import MatsuokaNeuron, two_neuron_oscillator  # noqa: E402
 from cpg_generator.van_der_pol import VanDerPolOscillator  # noqa: E402
 from node_support.cli import ArgumentParser  # noqa: E402
+from posture_controller.parameters import slope_term_ablations  # noqa: E402
 
 from gait_tools import gait_report  # noqa: E402
 from gait_tools.gait_search.space import apply_overrides  # noqa: E402
@@ -92,14 +93,6 @@ CAPTIONS = {
     'A.3': 'Stick diagram of bipedal robot',
 }
 """The thesis' captions (its list of figures), typos included."""
-
-SLOPE_TERMS = {
-    'uphill flexion': ('uphill_hip_flexion_gain', 'uphill_knee_flexion_gain'),
-    'heading hold': ('heading_gain',),
-    'ground pitch adaptation': ('ground_pitch_adaptation',),
-    'slope lean': ('slope_lean_gain',),
-}
-"""The posture controller's terms beyond the thesis that act on a slope (0 in the thesis)."""
 
 V_TERRAIN = TerrainSpec('slope_down_up', slope_deg=10.0, transition_m=1.0)
 """The thesis' section 5.8 ground: 10 deg down (1 m here), then 10 deg up."""
@@ -685,12 +678,10 @@ def v_sections(out: Path, preset_name: str, preset: Mapping, d: Durations,
 
 def ablation_table(preset: Mapping, d: Durations,
                    progress: Callable[[str], None]) -> tuple[str, str]:
-    """The V with each of SLOPE_TERMS off in turn and all off: (a few words, an HTML table)."""
-    cases = [(f'without {term}', names) for term, names in SLOPE_TERMS.items()]
-    cases.append(('without all four', tuple(n for names in SLOPE_TERMS.values()
-                                            for n in names)))
+    """The V with each slope term off in turn and all off (posture_controller.parameters.
+    slope_term_ablations): (a few words, an HTML table)."""
     rows = []
-    for label, names in cases:
+    for label, names in slope_term_ablations():
         progress(f'the V {label}')
         r = _walk(apply_overrides(preset, {CONTROLLER: {n: 0.0 for n in names}}), V_TERRAIN,
                   d.v)

@@ -127,6 +127,23 @@ node."""
 SPECS_BY_NAME: Mapping[str, ParameterSpec] = {spec.name: spec for spec in PARAMETER_SPECS}
 """``PARAMETER_SPECS`` indexed by name."""
 
+SLOPE_TERMS: Mapping[str, tuple[str, ...]] = {
+    'uphill flexion': ('uphill_hip_flexion_gain', 'uphill_knee_flexion_gain'),
+    'heading hold': ('heading_gain',),
+    'ground pitch adaptation': ('ground_pitch_adaptation',),
+    'slope lean': ('slope_lean_gain',),
+}
+"""The controller's terms beyond the thesis that act on a slope, and their gains (each 0 in
+the thesis)."""
+
+
+def slope_term_ablations() -> list[tuple[str, tuple[str, ...]]]:
+    """(label, gains to set to 0) for each of SLOPE_TERMS off alone, then all of them off:
+    the runs that say what a slope result owes to each term."""
+    cases = [(f'without {term}', names) for term, names in SLOPE_TERMS.items()]
+    cases.append(('without all four', tuple(n for names in SLOPE_TERMS.values() for n in names)))
+    return cases
+
 
 def validate_parameter(name: str, value: Any) -> float:
     """Return ``value`` as a float if it is valid for parameter ``name``.
