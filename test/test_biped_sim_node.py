@@ -128,6 +128,10 @@ def test_pause_reset_and_push(spawn, ros_node):
     push.publish(wrench)
     spin_until(ros_node, lambda: False, timeout=0.3)
     step(60)
+    # /ground_truth/odom is sent after /joint_states: on a loaded host its reader can be
+    # tens of states behind when the last joint state arrives, so wait for the last tick's
+    last = max(stamp(m) for m in rec.received['joints'])
+    assert spin_until(ros_node, lambda: odom and stamp(odom[-1]) >= last), 'odom behind'
     assert odom[-1].twist.twist.linear.x > 0.2
 
 
