@@ -25,7 +25,8 @@ from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rol
                                             slope_rhythm_term, trial_score)
 from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, apply_overrides,
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
-                                          preset_overrides, search_point_from_preset)
+                                          preset_overrides, search_base,
+                                          search_point_from_preset)
 from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, study_runs
 from gait_tools.harness import ClosedLoop, load_preset
 
@@ -172,6 +173,17 @@ def test_preset_text_reads_back_and_keeps_the_base():
     assert 'searched [' in text and 'derived' in text
 
 
+def test_the_search_keeps_the_base_controllers_but_not_its_control_period():
+    thesis = load_preset('thesis')
+    base = search_base(thesis)
+    assert base == {node: thesis[node] for node in ('cpg_node', 'posture_controller_node')}
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', OscillationConditionWarning)
+        loop = ClosedLoop(apply_overrides(base, preset_overrides(MIDDLE)), TerrainSpec())
+    assert thesis['biped_sim_node']['control_period'] == 0.0005
+    assert loop.sim.control_period == 0.001     # the simulator's default, as the graph's
+
+
 def test_tiny_search_writes_a_loadable_preset_and_resumes(tmp_path, capsys):
     optuna = _optuna()
     storage = f'sqlite:///{tmp_path / "study.db"}'
@@ -191,6 +203,7 @@ def test_tiny_search_writes_a_loadable_preset_and_resumes(tmp_path, capsys):
     assert '3 trials' in history and 'seed 3,' in history and 'gait_search --trials 3' in history
     assert 'level' in history and 'uneven_s1' in history
     preset = load_preset(str(out))
+    assert 'biped_sim_node' not in preset     # the base's 0.5 ms period is not the gait's
     best = study.best_trial
     assert preset['cpg_node']['tau_membrane'] == \
         rounded(preset_overrides(best.params)['cpg_node']['tau_membrane'])

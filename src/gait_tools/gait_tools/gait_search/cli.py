@@ -18,7 +18,7 @@ from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-from gait_tools.gait_search.space import MATSUOKA, SPACES, Space
+from gait_tools.gait_search.space import MATSUOKA, SPACES, Space, search_base
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
                                           run_worker, split_trials, study_runs,
@@ -169,7 +169,7 @@ def main(argv=None) -> int:
                                            settings['duration_s'])
     space = SPACES[settings['model']]
     try:
-        base = load_preset(args.base)
+        base = search_base(load_preset(args.base))
     except (ValueError, FileNotFoundError) as exc:
         print(f'gait_search: error: {exc}', file=sys.stderr)
         return 2

@@ -454,6 +454,15 @@ SPACES = {space.model: space for space in (MATSUOKA, VAN_DER_POL)}
 """The search space of each CPG model (gait_search --model)."""
 
 
+def search_base(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """What a search keeps of its --base preset: the CPG and controller sections. The
+    simulator's section is left out, so every rollout runs at the simulator's default control
+    period unless its scenario sets one (the preset `thesis` runs its controllers every
+    T_s = 0.5 ms; a searched gait runs at 1 ms, as the other presets do), and the written
+    preset has no simulator section."""
+    return {node: dict(preset[node]) for node in (CPG, CONTROLLER) if node in preset}
+
+
 def apply_overrides(base: Mapping[str, Mapping[str, Any]],
                     overrides: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
     """A deep copy of preset `base` with the `overrides` sections' keys replaced; a CPG of
