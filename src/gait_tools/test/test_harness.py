@@ -102,6 +102,18 @@ def test_the_lockstep_presets_cpg_slows_on_the_upslope(lockstep_v):
     assert up['cpg_frequency_hz'] < down['cpg_frequency_hz']
 
 
+def test_the_slope_rhythm_presets_cpg_slows_on_the_upslope_at_1_ms():
+    """Thesis Fig. 5.18 with the preset found for it under a robot's timings (at the 1 ms
+    period of the graph, not only in one lockstep): this V's plain run, one of the twelve runs
+    bench/walking_envelope.py counts (docs/walking.md)."""
+    terrain = TerrainSpec(kind='slope_down_up', slope_deg=10, transition_m=1.0)
+    result = ClosedLoop(load_preset('slope_rhythm'), terrain).run(60.0)
+    assert not result['fell']
+    down, up = result['segments']
+    assert up['duration_s'] > 5.0 and up['mean_speed_mps'] > 0.02, up
+    assert up['cpg_frequency_hz'] < down['cpg_frequency_hz']
+
+
 def test_bad_push_is_rejected():
     with pytest.raises(ValueError, match='direction'):
         Push(1.0, 1.0, 'up')

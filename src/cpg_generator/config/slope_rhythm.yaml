@@ -1,0 +1,66 @@
+# slope_rhythm.yaml: found by gait_search, trial 69 of study 'up2' (score +1.589; 88 complete
+#     trials, seed 30, matsuoka search space v13). Written by:
+#   gait_search --trials 0 --storage sqlite:////tmp/s29/gs/search.db --study up2 --trial 69 --out
+#       src/cpg_generator/config/slope_rhythm.yaml --note 'the best of study up2 (a local CMA-ES
+#       search of 13 numbers: the rhythm, the feedback, the output mapping of the hip, the ankle
+#       trunk gains and the slope terms, from trial 25 of a first study of the same kind, the
+#       default'"'"'s PD gains held); chosen on held-out runs (bench/walking_envelope.py,
+#       docs/walking.md): its CPG slows on the upslope of the 10 deg V in 9 of 12 runs, the
+#       default'"'"'s in 1'
+# A ROS 2 params file for cpg_node and posture_controller_node (--ros-args --params-file
+#     slope_rhythm.yaml) and gait_eval (--params slope_rhythm.yaml).
+# Base preset thesis: values marked searched, derived or fixed were set by the search, the others
+#     are the base's. Floats rounded to 4 significant digits, units in brackets.
+# Isolated CPG (no feedback): 2.585 Hz, hip target +-0.400 rad, knee +-0.201 rad (before the joint
+#     limits).
+# The rollouts it was scored on and the search runs behind it: slope_rhythm.history.txt.
+# Note: the best of study up2 (a local CMA-ES search of 13 numbers: the rhythm, the feedback, the
+#     output mapping of the hip, the ankle trunk gains and the slope terms, from trial 25 of a
+#     first study of the same kind, the default's PD gains held); chosen on held-out runs
+#     (bench/walking_envelope.py, docs/walking.md): its CPG slows on the upslope of the 10 deg V
+#     in 9 of 12 runs, the default's in 1
+
+cpg_node:
+  ros__parameters:
+    model: matsuoka                      # fixed by gait_search; base matsuoka
+    tonic_input: 1.0                     # [rad] fixed by gait_search; base 5.0
+    tau_membrane: 0.05957                # [s] derived: from cpg_frequency_hz (probe); base 0.15
+    tau_adaptation: 0.06704              # [s] derived: adaptation_time_ratio * tau_membrane; base 0.1
+    adaptation_gain: 5.108               # searched [1.5, 6]; base 3.0
+    w_extensor_flexor: 2.665             # derived: w_extensor_flexor_fraction between 1 + tau/tau' and 1 + beta; base 2.0
+    w_hip_knee: 2.077                    # searched [0, 2.5]; base 1.0
+    w_left_right: 2.151                  # searched [0.25, 4]; base 2.0
+    w_knee_left_right: 0.0               # fixed by gait_search; base 0.0
+    adaptation_source: output            # fixed by gait_search; base output
+    feedback_hip_position_gain: 3.21     # searched [0, 4]; base 0.2
+    feedback_hip_velocity_gain: 0.1364   # [s] searched [0, 0.3]; base 0.2
+    feedback_knee_position_gain: 0.5144  # searched [0, 2]; base 0.5
+    feedback_knee_velocity_gain: 0.2248  # [s] searched [0, 0.3]; base 0.5
+    standing_hip_angle: -0.1988          # [rad] derived: = output_offset_hip; base -0.0873
+    standing_knee_angle: 0.3186          # [rad] derived: = output_offset_knee; base 0.1745
+    output_gain_hip: 1.138               # derived: from hip_amplitude_rad (probe); base 1.0
+    output_gain_knee: 0.6778             # derived: from knee_amplitude_rad (probe); base 1.0
+    output_offset_hip: -0.1988           # [rad] searched [-0.25, 0.15]; base 0.0
+    output_offset_knee: 0.3186           # [rad] searched [0, 0.6]; base 0.0
+    integration_max_step: 0.002          # [s] base 0.002
+    feedback_velocity_time_constant: 0.0 # [s] searched [0, 0.04]; not in base
+
+posture_controller_node:
+  ros__parameters:
+    hip_kp: 5.613                        # [N m/rad] derived: I w^2, w = hip_bandwidth (pd_gains); base 300.0
+    hip_kd: 0.3013                       # [N m s/rad] derived: 2 zeta I w, zeta = hip_damping_ratio; base 10.0
+    knee_kp: 8.961                       # [N m/rad] derived: I w^2, w = knee_bandwidth (pd_gains); base 20.0
+    knee_kd: 0.212                       # [N m s/rad] derived: 2 zeta I w, zeta = knee_damping_ratio; base 0.5
+    ankle_kp: 3.714                      # [N m/rad] derived: I w^2, w = ankle_bandwidth (pd_gains); base 50.0
+    ankle_kd: 0.04338                    # [N m s/rad] derived: 2 zeta I w, zeta = ankle_damping_ratio; base 1.0
+    ankle_trunk_kp: 10.12                # [N m/rad] searched [0, 60]; base 25.0
+    ankle_trunk_kd: 0.7609               # [N m s/rad] searched [0, 5]; base 1.0
+    hip_roll_kp: 4.257                   # [N m/rad] derived: I w^2, w = hip_roll_bandwidth (pd_gains); base 100.0
+    hip_roll_kd: 0.4794                  # [N m s/rad] derived: 2 zeta I w, zeta = hip_roll_damping_ratio; base 1.0
+    ankle_roll_kp: 6.877                 # [N m/rad] derived: I w^2, w = ankle_roll_bandwidth (pd_gains); base 200.0
+    ankle_roll_kd: 0.0538                # [N m s/rad] derived: 2 zeta I w, zeta = ankle_roll_damping_ratio; base 2.0
+    ground_pitch_adaptation: 0.2277      # [1 (per step)] searched [0, 1]; not in base
+    slope_lean_gain: 0.0963              # [rad/rad] searched [0, 1.5]; not in base
+    uphill_hip_flexion_gain: 1.985       # [rad/rad] searched [0, 2]; not in base
+    uphill_knee_flexion_gain: 1.543      # [rad/rad] searched [0, 3]; not in base
+    heading_gain: 0.3613                 # [rad/rad] searched [0, 0.5]; not in base
