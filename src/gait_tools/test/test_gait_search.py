@@ -27,7 +27,7 @@ from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, ap
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
                                           preset_overrides, search_base,
                                           search_point_from_preset)
-from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, study_runs
+from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, make_sampler, study_runs
 from gait_tools.harness import ClosedLoop, load_preset
 
 # A point in the middle of every range (a CPG that oscillates).
@@ -390,6 +390,13 @@ def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
             at = (math.log(value / p.low) / math.log(p.high / p.low) if p.log
                   else (value - p.low) / (p.high - p.low))
             assert abs(at - where) < 4 * CMAES_SIGMA0, (name, value)
+
+
+def test_a_cmaes_sampler_with_a_start_point_prints_no_deprecation_warning():
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        make_sampler('cmaes', 0, 1, {'cpg_frequency_hz': 2.0})
+    assert not [w for w in caught if 'deprecated' in str(w.message)], caught
 
 
 def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():

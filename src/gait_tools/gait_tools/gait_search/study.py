@@ -139,7 +139,7 @@ random start-up found nothing that walks in 267 trials (almost every random poin
 a local search around a walking point needs the evolution strategy; with a step of 0.1 none of
 85 trials around the default scored better than it (a walking point is a narrow optimum).
 (optuna deprecated CmaEsSampler's x0 and sigma0 in 4.9 for removal in 6; requirements pin
-5.1.)"""
+5.1, and make_sampler silences those two warnings.)"""
 
 
 def cmaes_start(point: Mapping[str, float], fixed: Mapping[str, float],
@@ -164,9 +164,12 @@ def make_sampler(kind: str, seed: int, startup_trials: int,
     if kind == 'random':
         return optuna.samplers.RandomSampler(seed=seed)
     if kind == 'cmaes':
-        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=startup_trials,
-                                            x0=dict(x0) if x0 else None,
-                                            sigma0=CMAES_SIGMA0 if x0 else None)
+        with warnings.catch_warnings():   # x0 and sigma0's deprecation: see CMAES_SIGMA0
+            warnings.filterwarnings('ignore', r'`(x0|sigma0)` has been deprecated',
+                                    FutureWarning)
+            return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=startup_trials,
+                                                x0=dict(x0) if x0 else None,
+                                                sigma0=CMAES_SIGMA0 if x0 else None)
     raise ValueError(f"sampler={kind!r} not one of ('tpe', 'random', 'cmaes')")
 
 
