@@ -135,18 +135,25 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
              timing=LoopTiming(control_period_s=0.005, latency_s=0.001, jitter_s=0.001)),
     Scenario('level_latency1_grippy', TerrainSpec(), timing=LoopTiming(latency_s=0.001),
              model=ModelError(friction=1.0)),
-    # The realtime graph (realtime_graph): EventsExecutor-like latency at 5, 3 and 2 ms, and
-    # SingleThreadedExecutor-like latency at 5 and 3 ms (_slow).
+    # The realtime graph (realtime_graph): EventsExecutor-like latency at 5, 3 and 2 ms,
+    # SingleThreadedExecutor-like latency at 5 and 3 ms (_slow) and on a busy host (_busy).
     realtime_graph('level_realtime_5ms', 0.005, 0.001, 0.0025),
     realtime_graph('level_realtime_5ms_slow', 0.005, 0.002, 0.0025),
     realtime_graph('level_realtime_3ms', 0.003, 0.0012, 0.002),
     realtime_graph('level_realtime_2ms', 0.002, 0.001, 0.002),
     realtime_graph('level_realtime_3ms_slow', 0.003, 0.001, 0.0025),
-    # Two corners of the robot table (docs/robot_timing.md) taken alone.
+    # The SingleThreadedExecutor with the recorder on a saturated 2-core host (the loop's
+    # processes and the recorder at 180 % CPU): p50 1.8 ms, p99 3.6-5.6 ms, 22-70 % of the
+    # periods stale. In process 1.5 + U(0, 5) ms makes the default fall (seeds 0 and 1) and
+    # not van_der_pol; in that graph both fell, and so did a gait searched with this rollout.
+    realtime_graph('level_realtime_3ms_busy', 0.003, 0.0015, 0.005),
+    # Three corners of the robot table (docs/robot_timing.md) taken alone.
     Scenario('level_latency5', TerrainSpec(),
              timing=LoopTiming(latency_s=0.005, jitter_s=0.001)),
     Scenario('level_stiff8', TerrainSpec(),
              model=ModelError(ground_stiffness=8 * _THESIS_STIFFNESS)),
+    Scenario('level_soft', TerrainSpec(),
+             model=ModelError(ground_stiffness=0.5 * _THESIS_STIFFNESS)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
