@@ -392,6 +392,19 @@ def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
             assert abs(at - where) < 4 * CMAES_SIGMA0, (name, value)
 
 
+def test_a_resumed_study_goes_on_with_its_last_runs_sampler(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    local = ['--storage', storage, '--study', 'local', '--trials', '1']
+    assert gait_search.main(TINY + local + ['--sampler', 'cmaes', '--search-only',
+                                            'uphill_hip_flexion_gain',
+                                            '--warm-start-preset', 'default']) == 0
+    assert gait_search.main(TINY + local) == 0                      # resumed: still CMA-ES
+    assert gait_search.main(TINY + local + ['--sampler', 'random']) == 0
+    runs = study_runs(optuna.load_study(study_name='local', storage=storage))
+    assert [run['sampler'] for run in runs] == ['cmaes', 'cmaes', 'random']
+
+
 def test_a_cmaes_sampler_with_a_start_point_prints_no_deprecation_warning():
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')

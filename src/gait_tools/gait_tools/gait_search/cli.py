@@ -30,6 +30,7 @@ DEFAULT_STUDY = 'gait'
 DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
 DEFAULT_MODEL = MATSUOKA.model
+DEFAULT_SAMPLER = 'tpe'
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -60,9 +61,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--duration', type=float, default=None,
                         help=f'sim time of each rollout [s] (new study: '
                         f'{DEFAULT_DURATION_S:g}; resumed: the study\'s)')
-    parser.add_argument('--sampler', choices=('tpe', 'random', 'cmaes'), default='tpe',
-                        help="optuna sampler (tpe; 'cmaes' starts at the warm-start point: "
-                             'a local search around a walking gait)')
+    parser.add_argument('--sampler', choices=('tpe', 'random', 'cmaes'), default=None,
+                        help="optuna sampler (new study: tpe; resumed: its last run's; "
+                             "'cmaes' starts at the warm-start point: a local search around a "
+                             'walking gait)')
     parser.add_argument('--startup-trials', type=int, default=40,
                         help='random trials per worker before TPE models the results (40)')
     parser.add_argument('--warm-start', default=None, metavar='STUDY',
@@ -147,7 +149,7 @@ def main(argv=None) -> int:
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
-        make_sampler(args.sampler, args.seed, args.startup_trials)
+        make_sampler(args.sampler or DEFAULT_SAMPLER, args.seed, args.startup_trials)
         storage = make_storage(args.storage)
     except ValueError as exc:
         print(f'gait_search: error: {exc}', file=sys.stderr)
@@ -155,6 +157,9 @@ def main(argv=None) -> int:
     study = optuna.create_study(storage=storage, study_name=args.study, direction='maximize',
                                 load_if_exists=True)
     settings, conflicts = _settle_settings(args, scenarios, study.user_attrs)
+    if args.sampler is None:   # a resumed study goes on as its last run searched
+        runs = study_runs(study)
+        args.sampler = (runs[-1].get('sampler') if runs else None) or DEFAULT_SAMPLER
     if args.trials == 0 and 'search_space_version' in study.user_attrs:
         # Only writing a preset: nothing is scored, so a study of an older search space is
         # fine (its trials' missing controller keys keep the base's values).
