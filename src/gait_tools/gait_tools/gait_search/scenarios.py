@@ -145,7 +145,7 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     # The SingleThreadedExecutor with the recorder on a saturated 2-core host (the loop's
     # processes and the recorder at 180 % CPU): p50 1.8 ms, p99 3.6-5.6 ms, 22-70 % of the
     # periods stale. In process 1.5 + U(0, 5) ms makes the default fall (seeds 0 and 1) and
-    # not van_der_pol; in that graph both fell, and so did a gait searched with this rollout.
+    # not van_der_pol; in that graph both fell (docs/robot_timing.md).
     realtime_graph('level_realtime_3ms_busy', 0.003, 0.0015, 0.005),
     # Three corners of the robot table (docs/robot_timing.md) taken alone.
     Scenario('level_latency5', TerrainSpec(),
