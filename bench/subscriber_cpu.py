@@ -11,9 +11,9 @@ its realtime QoS (node_support.qos.input_qos), and reports its own CPU time (use
 over --seconds from its first message. Subscriber variants, run one after the other and
 repeated --rounds times in turn:
 
-- rclpy's defaults: `node.create_subscription` (two QoS event handlers per subscription);
-- node_support.qos: `create_subscription` as the loop's nodes use it (one handler, for
-  incompatible QoS);
+- rclpy's defaults: `node.create_subscription` as the loop's nodes use it (two QoS event
+  handlers per subscription: incompatible QoS, incompatible type);
+- no handlers: `event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False)`;
 
 each with the SingleThreadedExecutor and the EventsExecutor (node_support.executor.spin). Prints
 one row per round and variant (CPU per message [us], CPU share of one core, messages) and the
@@ -32,7 +32,7 @@ import sys
 import time
 
 TOPICS = ('/joint_states', '/left_foot/wrench', '/right_foot/wrench')
-VARIANTS = ('rclpy_defaults', 'node_support')
+VARIANTS = ('rclpy_defaults', 'no_handlers')
 EXECUTORS = ('single', 'events')
 START_LIMIT_S = 30.0
 
@@ -70,8 +70,10 @@ def subscribe(variant: str, executor: str, seconds: float) -> int:
     from geometry_msgs.msg import WrenchStamped
     from sensor_msgs.msg import JointState
 
+    from rclpy.event_handler import SubscriptionEventCallbacks
+
     from node_support.executor import spin
-    from node_support.qos import create_subscription, input_qos
+    from node_support.qos import input_qos
     rclpy.init()
     node = rclpy.create_node('subscriber_cpu_subscriber')
     qos = input_qos('realtime')
@@ -79,11 +81,10 @@ def subscribe(variant: str, executor: str, seconds: float) -> int:
 
     def on_message(msg) -> None:
         count[0] += 1
+    handlers = {} if variant == 'rclpy_defaults' else {
+        'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
     for topic, msg_type in zip(TOPICS, (JointState, WrenchStamped, WrenchStamped)):
-        if variant == 'rclpy_defaults':
-            node.create_subscription(msg_type, topic, on_message, qos)
-        else:
-            create_subscription(node, msg_type, topic, on_message, qos)
+        node.create_subscription(msg_type, topic, on_message, qos, **handlers)
     first = {}
 
     def done() -> bool:

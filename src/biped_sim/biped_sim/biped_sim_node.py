@@ -73,7 +73,7 @@ from biped_sim.pacing import RealtimePacer
 from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
-from node_support.qos import create_publisher, create_subscription, input_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.spec import ParameterSpec
 from node_support.readiness import (PublisherHandshake, parse_topic_counts,
@@ -213,9 +213,9 @@ class BipedSimNode(Node):
         self.pub_odom = create_publisher(self, Odometry, '/ground_truth/odom')
         self.pub_status = create_publisher(self, GaitStatus, '/gait/status')
         self.pub_clock = create_publisher(self, Clock, '/clock')
-        self.sub_commands = create_subscription(
-            self, Float64MultiArray, '/effort_controller/commands', self._on_command, qos)
-        create_subscription(self, Wrench, '~/push', self._on_push, qos)
+        self.sub_commands = self.create_subscription(
+            Float64MultiArray, '/effort_controller/commands', self._on_command, qos)
+        self.create_subscription(Wrench, '~/push', self._on_push, qos)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         self._make_messages()

@@ -47,7 +47,7 @@ from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
 from node_support.messages import WRENCH_TOPICS, non_finite, wrench_problem
-from node_support.qos import create_publisher, create_subscription, input_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.spec import check
 from node_support.stance import STANCE_SPECS, FeetStance, check_thresholds
@@ -116,11 +116,12 @@ class CpgNode(Node):
         qos = input_qos(self.mode)
         self.pub_targets = create_publisher(self, JointState, '/cpg/joint_targets')
         self.pub_state = create_publisher(self, CpgState, '/cpg/state')
-        create_subscription(self, JointState, '/joint_states', self._on_input('joint_states'), qos)
-        create_subscription(self, WrenchStamped, '/left_foot/wrench',
-                            self._on_input('left_wrench'), qos)
-        create_subscription(self, WrenchStamped, '/right_foot/wrench',
-                            self._on_input('right_wrench'), qos)
+        self.create_subscription(JointState, '/joint_states', self._on_input('joint_states'),
+                                 qos)
+        self.create_subscription(WrenchStamped, '/left_foot/wrench',
+                                 self._on_input('left_wrench'), qos)
+        self.create_subscription(WrenchStamped, '/right_foot/wrench',
+                                 self._on_input('right_wrench'), qos)
         own = {'/cpg/joint_targets': self.pub_targets, '/cpg/state': self.pub_state}
         self._ready_when = [(own[topic], count) for topic, count in ready_when]
         self.ready_publisher = None

@@ -8,20 +8,17 @@
   answers the newest state instead of working through a backlog, as a robot's controller must.
 All reliable.
 
-QoS event handlers: with rclpy's SingleThreadedExecutor every handler is one more entity in
-the wait set it rebuilds in Python for each message taken, and rclpy gives every publisher and
-subscription two by default (a publisher or subscription with incompatible QoS, one with another
-message type). So the loop's publishers (`create_publisher`) have none: a mismatch is reported
-on the reader's side, in the node that is missing the data. The loop's subscriptions
-(`create_subscription`) keep the one for incompatible QoS (a robot driver publishing its IMU
-best-effort to a reliable reader here: warned, not silent) and drop the one for another type,
-which the other side's handler reports (`bench/subscriber_cpu.py`: about 5 % less CPU per
-message taken with the SingleThreadedExecutor, docs/performance.md).
+Publishers (`create_publisher`) have none of rclpy's default QoS event handlers: a mismatch
+between a publisher and a subscription (a reader asking for transient-local data, another
+message type) is reported on the subscription's side, which keeps its default handlers, in
+the node that is missing the data. With rclpy's SingleThreadedExecutor every handler is one
+more entity in the wait set it rebuilds in Python for each callback: two per publisher, 14 of
+the simulator's 20.
 """
 from __future__ import annotations
 
-from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_policy_name_from_kind
+from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 PUBLISHER_DEPTH = 10000
 SYNC_INPUT_DEPTH = 100
@@ -34,23 +31,6 @@ def create_publisher(node, msg_type, topic: str):
     return node.create_publisher(
         msg_type, topic, QoSProfile(depth=PUBLISHER_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
         event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
-
-
-def create_subscription(node, msg_type, topic: str, callback, qos: QoSProfile):
-    """A subscription of one of the loop's inputs on `node` with `qos` (see `input_qos`): the
-    one QoS event handler it keeps warns, naming the topic and the policy, when a publisher
-    offers QoS it cannot match (see above)."""
-    resolved = node.resolve_topic_name(topic)
-
-    def on_incompatible_qos(event) -> None:
-        node.get_logger().warning(
-            f'{resolved}: a publisher offers QoS incompatible with this reader '
-            f'({qos_policy_name_from_kind(event.last_policy_kind)}); no messages are '
-            'received from it')
-    return node.create_subscription(
-        msg_type, topic, callback, qos,
-        event_callbacks=SubscriptionEventCallbacks(incompatible_qos=on_incompatible_qos,
-                                                   use_default_callbacks=False))
 
 
 def input_qos(mode: str) -> QoSProfile:

@@ -1,6 +1,4 @@
 """The executor is chosen by NODE_SUPPORT_EXECUTOR; a node spins with either the same way."""
-import time
-
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -77,30 +75,3 @@ def test_the_loop_publishers_have_no_qos_event_handlers(context):
     assert pub.qos_profile.depth == PUBLISHER_DEPTH
     assert pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
     node.destroy_node()
-
-
-def test_the_loop_subscriptions_keep_only_the_incompatible_qos_handler(context):
-    """node_support.qos.create_subscription: one event handler, and it names the topic and the
-    policy when a publisher offers QoS the reader cannot match (a best-effort IMU driver)."""
-    from rclpy.event_handler import QoSSubscriptionEventType
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-
-    from node_support.qos import create_subscription, input_qos
-    node = rclpy.create_node('subscription_events_test', context=context)
-    plain = node.create_subscription(String, 'with_handlers', lambda m: None, 10)
-    sub = create_subscription(node, String, 'qos_mismatch', lambda m: None,
-                              input_qos('realtime'))
-    assert len(plain.event_handlers) == 2, 'rclpy default: two (the comparison is meaningful)'
-    assert [h.event_type for h in sub.event_handlers] == [
-        QoSSubscriptionEventType.RCL_SUBSCRIPTION_REQUESTED_INCOMPATIBLE_QOS]
-    warnings = []
-    logger = node.get_logger()
-    node.get_logger = lambda: type('Capture', (), {'warning': staticmethod(warnings.append)})()
-    node.create_publisher(String, 'qos_mismatch',
-                          QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
-    deadline = time.monotonic() + 10.0
-    spin([node], until=lambda: warnings or time.monotonic() > deadline)
-    node.get_logger = lambda: logger
-    node.destroy_node()
-    assert warnings == ['/qos_mismatch: a publisher offers QoS incompatible with this reader '
-                        '(RELIABILITY); no messages are received from it']

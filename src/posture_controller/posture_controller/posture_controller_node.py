@@ -35,7 +35,7 @@ from std_msgs.msg import Float64MultiArray
 
 from node_support import parameters as spec_params
 from node_support.messages import WRENCH_TOPICS, non_finite, wrench_problem
-from node_support.qos import create_publisher, create_subscription, input_qos
+from node_support.qos import create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.sync import StampPairing, stamp_ns
 from node_support.throttle import ThrottledLog
@@ -86,14 +86,14 @@ class PostureControllerNode(Node):
         # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
         qos = input_qos(self.mode)
         self.publisher = create_publisher(self, Float64MultiArray, '/effort_controller/commands')
-        create_subscription(self, JointState, '/joint_states', self._on_joint_state, qos)
-        create_subscription(self, JointState, '/cpg/joint_targets',
-                            self._on_input('targets'), qos)
-        create_subscription(self, Imu, '/imu', self._on_input('imu'), qos)
-        create_subscription(self, WrenchStamped, '/left_foot/wrench',
-                            self._on_input('left_wrench'), qos)
-        create_subscription(self, WrenchStamped, '/right_foot/wrench',
-                            self._on_input('right_wrench'), qos)
+        self.create_subscription(JointState, '/joint_states', self._on_joint_state, qos)
+        self.create_subscription(JointState, '/cpg/joint_targets',
+                                 self._on_input('targets'), qos)
+        self.create_subscription(Imu, '/imu', self._on_input('imu'), qos)
+        self.create_subscription(WrenchStamped, '/left_foot/wrench',
+                                 self._on_input('left_wrench'), qos)
+        self.create_subscription(WrenchStamped, '/right_foot/wrench',
+                                 self._on_input('right_wrench'), qos)
         if self.mode == 'sync':
             self.create_timer(0.1, self._check_sync_wait)
         self.get_logger().info(
