@@ -11,7 +11,10 @@ printed. Per run the table gives whether the robot fell (and when), the distance
 speed, the share of control periods the simulator stepped without a fresh command, and the
 command latency it measured (the newest state's publication to the command received,
 p50/p99). In realtime mode a command acts from its arrival (biped_sim_node), so that latency
-acts on the robot. Not a test: the figures depend on what else runs on the machine.
+acts on the robot. Not a test: the figures depend on what else runs on the machine and on the
+host's own speed, which moves by a factor of two here (docs/robot_timing.md), so the raw MuJoCo
+step rate (`python -m biped_sim.benchmark`'s first figure) is measured before the first run and
+after the last and printed with the table.
 """
 from __future__ import annotations
 
@@ -25,6 +28,12 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def raw_step_rate() -> float:
+    """MuJoCo steps/s of the model alone, 2 s of simulated standing (biped_sim.benchmark)."""
+    from biped_sim.benchmark import measure
+    return measure(seconds=2.0)['raw_mj_step_per_s']
 
 
 def one_run(out: Path, args, executor: str) -> dict:
@@ -88,6 +97,7 @@ def main(argv=None) -> int:
     parser.add_argument('--no-bag', action='store_true')
     args = parser.parse_args(argv)
     rows = []
+    host_before = raw_step_rate()
     print('| executor | run | result | distance [m] | speed [m/s] | periods without a fresh '
           'command | command latency p50 / p99 [ms] |')
     print('|---|---|---|---|---|---|---|')
@@ -110,6 +120,8 @@ def main(argv=None) -> int:
         mean = sum(speeds) / len(speeds) if speeds else float('nan')
         print(f'\n{executor}: {len(mine) - falls} of {len(mine)} runs without a fall; mean '
               f'speed {mean:.3f} m/s (of the runs without a fall)')
+    print(f'\nhost speed: raw mj_step {host_before:,.0f} steps/s before the runs, '
+          f'{raw_step_rate():,.0f} after')
     print('\ncommands:')
     for row in rows[:1] + [r for r in rows if r['run'] == 1][1:]:
         print(f"    {row['command']}")
