@@ -169,12 +169,18 @@ class ControllerDriver:
         self.imu.publish(set_stamp(imu, t_ns))
         self.left.publish(set_stamp(left, t_ns))
         self.right.publish(set_stamp(right, t_ns))
-        self.joints.publish(set_stamp(JointState(name=names, position=positions,
-                                                 velocity=velocities), t_ns))
+        self.last_state = set_stamp(JointState(name=names, position=positions,
+                                               velocity=velocities), t_ns)
+        self.joints.publish(self.last_state)
         assert spin_until(self.node, lambda: len(self.commands) > n, 20), \
             f'no command for the tick at {t_ns} ns'
         assert len(self.commands) == n + 1, 'more than one command for one joint state'
         return self.commands[-1]
+
+    def repeat_state(self):
+        """Publish the last tick's joint state again, as the simulator re-publishes a state
+        it got no command for."""
+        self.joints.publish(self.last_state)
 
 
 PITCH = 0.05

@@ -601,13 +601,35 @@ def test_killed_controller_restarts_and_the_run_completes(procs, ros_node):
     assert spin_until(ros_node, lambda: 'no command for' in sim.text(), 30), sim.text()[-2000:]
     assert listen.sim_time() <= killed_at + 0.002
     assert sim.alive()
-    procs('controller_restarted', node_cmd('posture_controller', 'posture_controller_node'))
+    restarted = procs('controller_restarted',
+                      node_cmd('posture_controller', 'posture_controller_node'))
     # the run picks up and completes (the restarted controller answers the re-published state
     # with its safe output once its sync_wait_timeout passes, then the loop runs on)
-    assert spin_until(ros_node, lambda: not sim.alive(), 240), sim.text()[-2000:]
+    assert spin_until(ros_node, lambda: not sim.alive(), 240), \
+        '\n'.join(p.name + ':\n' + p.text()[-1500:] for p in (sim, restarted, cpg))
     assert sim.wait(1) == 0
     assert 'duration reached: t = 2.000 s' in sim.text()
     assert cpg.alive()
+
+
+def test_a_state_that_comes_again_after_its_answer_gets_the_answer_again(procs, ros_node):
+    # The simulator re-publishes a state only while no command has reached it. A copy more
+    # than the controller's sync_wait_timeout (1 s) after the answer: the answer was lost (a
+    # restarted controller's writer not yet matched by the simulator's reader), sent again. A
+    # copy that crossed the answer: not answered twice (the simulator would step on it).
+    controller = procs('controller', node_cmd('posture_controller', 'posture_controller_node'))
+    driver = ControllerDriver(ros_node)
+    answer = driver.tick(1 * MS)
+    driver.repeat_state()
+    spin_until(ros_node, lambda: False, 0.3)
+    assert driver.commands == [answer], 'a copy that crossed the answer was answered'
+    spin_until(ros_node, lambda: False, 1.0)
+    driver.repeat_state()
+    assert spin_until(ros_node, lambda: len(driver.commands) == 2, 20), controller.text()
+    assert driver.commands[1] == answer
+    assert 'the answer was lost; sent again' in controller.text()
+    spin_until(ros_node, lambda: False, 0.3)
+    assert len(driver.commands) == 2
 
 
 def _safe_commands_after(listen, since):

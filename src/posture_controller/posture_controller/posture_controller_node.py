@@ -14,7 +14,12 @@ Modes (parameter `mode`):
   than `input_timeout` (sim time, from the stamps) gives the safe output.
 
 In sync mode the wait starts with the first copy of a new stamp; the copies the simulator
-re-publishes while it waits for an answer do not restart it.
+re-publishes while it waits for an answer do not restart it. A copy that comes more than
+`sync_wait_timeout` after the tick was answered says the answer never arrived (a restarted
+controller's writer not yet matched by the simulator's reader when it answered): the same
+command is sent again, or the loop would wait forever. A copy that crossed the answer (it
+comes within `sync_wait_timeout`) is not answered twice, which would step the simulator once
+more on an old command.
 
 The safe output is joint damping only (see PostureController.safe_output). A malformed input
 (joint state lacking a joint, unequal lengths, NaN/inf values, a stamp before the previous
@@ -81,6 +86,8 @@ class PostureControllerNode(Node):
         self._pairing = StampPairing(INPUTS, primary='joint_states')
         self._waiting_since = None
         self._last_state_ns = None
+        self._answered_ns = None   # sync: the tick the newest command answered ...
+        self._answered_at = 0.0    # ... and when it was sent (wall clock)
         self._log = ThrottledLog(self.get_logger())
 
         # node_support.qos: inputs keep 100 in sync mode, the newest only in realtime mode.
@@ -138,6 +145,12 @@ class PostureControllerNode(Node):
                 # state (the simulator waiting for an answer) does not restart the wait,
                 # or a missing CPG would never be answered.
                 self._waiting_since = time.monotonic()
+            elif (tick == self._answered_ns
+                  and time.monotonic() - self._answered_at > self.sync_wait_timeout):
+                self._log.warning('resend', f'the state of t = {tick * 1e-9:.6f} s came again '
+                                  f'more than {self.sync_wait_timeout:g} s after it was '
+                                  'answered: the answer was lost; sent again')
+                self._send()
             return
         # realtime: answer now with the newest of everything else
         inputs = {name: self._pairing.latest(name) for name in INPUTS}
@@ -249,6 +262,11 @@ class PostureControllerNode(Node):
 
     def _publish_torques(self, torques: np.ndarray) -> None:
         self._command.data = torques[self._out_index].tolist()
+        self._answered_ns = self._last_state_ns
+        self._send()
+
+    def _send(self) -> None:
+        self._answered_at = time.monotonic()
         self.publisher.publish(self._command)
 
 
