@@ -27,12 +27,14 @@ problem; every number is checked, also one the terrain ignores); 130 on Ctrl-C.
 
 --video FILE.mp4 replays the run on its terrain with MuJoCo's offscreen renderer
 (gait_tools.video, as gait_report's walk.mp4); a line on stderr says what was written, or why
-no video could be made (no OpenGL backend: the run's result is printed all the same).
+no video could be made (no OpenGL backend: the run's result is printed all the same). A folder
+that is missing or takes no new file is refused before the run (exit 2).
 """
 from __future__ import annotations
 
 import json
 import sys
+import tempfile
 from pathlib import Path
 
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
@@ -176,10 +178,17 @@ def main(argv=None) -> int:
                   f"speed {p['speed_mps']:+6.3f} m/s  steps {p['steps']:4d}", end='',
                   file=sys.stderr, flush=True)
 
-    if args.video is not None and not args.video.parent.is_dir():
-        print(f'gait_eval: error: --video {args.video}: {args.video.parent} is not a folder',
-              file=sys.stderr)
-        return 2
+    if args.video is not None:   # before the run, which may take minutes
+        folder = args.video.parent
+        problem = None if folder.is_dir() else f'{folder} is not a folder'
+        try:
+            if problem is None:
+                tempfile.TemporaryFile(dir=folder).close()
+        except OSError as exc:
+            problem = f'cannot write in {folder}: {exc.strerror}'
+        if problem:
+            print(f'gait_eval: error: --video {args.video}: {problem}', file=sys.stderr)
+            return 2
     try:
         result = loop.run(args.duration, push=push, progress=progress,
                           record=args.video is not None)

@@ -448,6 +448,12 @@ def test_gait_eval_refuses_a_video_in_a_missing_folder(tmp_path):
     assert_one_line(proc, 2, 'gait_eval: error: --video', 'is not a folder')
 
 
+def test_gait_eval_refuses_a_video_in_a_folder_it_cannot_write_in():
+    # /proc takes no new files, even from root: found before the run, not after it
+    proc = run('gait_tools.gait_eval', '--duration', '0.1', '--video', '/proc/walk.mp4')
+    assert_one_line(proc, 2, 'gait_eval: error: --video /proc/walk.mp4', 'cannot write in /proc')
+
+
 def test_two_bags_are_reported_side_by_side_with_their_differences(tmp_path):
     a = write_walk_bag(tmp_path / 'short' / 'bag', 251)
     b = write_walk_bag(tmp_path / 'long' / 'bag', 1001)
