@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
@@ -42,7 +41,7 @@ from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRA
 from cpg_generator.params import load_params_file
 from biped_sim.ground_contact import GROUND_MODELS
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
-from node_support.cli import ArgumentParser, integer, number
+from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 
 from gait_tools import metrics
 from gait_tools.harness import (MAX_DURATION_S, MAX_PUSH_IMPULSE_NS, PUSH_DIRECTIONS, ClosedLoop,
@@ -178,17 +177,10 @@ def main(argv=None) -> int:
                   f"speed {p['speed_mps']:+6.3f} m/s  steps {p['steps']:4d}", end='',
                   file=sys.stderr, flush=True)
 
-    if args.video is not None:   # before the run, which may take minutes
-        folder = args.video.parent
-        problem = None if folder.is_dir() else f'{folder} is not a folder'
-        try:
-            if problem is None:
-                tempfile.TemporaryFile(dir=folder).close()
-        except OSError as exc:
-            problem = f'cannot write in {folder}: {exc.strerror}'
-        if problem:
-            print(f'gait_eval: error: --video {args.video}: {problem}', file=sys.stderr)
-            return 2
+    problem = args.video is not None and unwritable_folder(args.video.parent)
+    if problem:   # before the run, which may take minutes
+        print(f'gait_eval: error: --video {args.video}: {problem}', file=sys.stderr)
+        return 2
     try:
         result = loop.run(args.duration, push=push, progress=progress,
                           record=args.video is not None)

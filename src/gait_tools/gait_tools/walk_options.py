@@ -14,7 +14,6 @@ import argparse
 import shlex
 import shutil
 import sys
-import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -22,7 +21,7 @@ from pathlib import Path
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
-from node_support.cli import ArgumentParser, integer, number
+from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 
 from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
 
@@ -132,12 +131,9 @@ def check_out(out: Path, bag: bool, duration_s: float) -> None:
         raise ValueError(f'--out {out}: {out / "bag"} exists (rosbag2 needs a new folder); '
                          'choose another --out')
     base = _nearest_existing(out)
-    if not base.is_dir():
-        raise ValueError(f'--out {out}: {base} is not a folder')
-    try:
-        tempfile.TemporaryDirectory(dir=base).cleanup()
-    except OSError as exc:
-        raise ValueError(f'--out {out}: cannot write in {base}: {exc.strerror}') from None
+    problem = unwritable_folder(base)
+    if problem:
+        raise ValueError(f'--out {out}: {problem}')
     if bag:
         need = duration_s * BAG_BYTES_PER_SIM_SECOND
         free = shutil.disk_usage(base).free

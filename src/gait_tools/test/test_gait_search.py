@@ -263,6 +263,16 @@ def test_bad_arguments_are_refused(capsys):
     assert refused(capsys, ['--jobs', '0']) == 'gait_search: error: --jobs=0 must be >= 1'
 
 
+@pytest.mark.parametrize('out, problem', [('/proc/found.yaml', 'cannot write in /proc'),
+                                          ('/nonexistent/found.yaml', 'is not a folder')])
+def test_an_out_that_could_not_be_written_is_refused_before_the_search(tmp_path, capsys, out,
+                                                                       problem):
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    line = refused(capsys, ['--trials', '1', '--storage', storage, '--out', out])
+    assert line.startswith(f'gait_search: error: --out {out}: ') and problem in line, line
+    assert not (tmp_path / 'study.db').exists(), 'the study was opened before the check'
+
+
 def test_a_chosen_trial_is_written_with_a_note(tmp_path, capsys):
     optuna = _optuna()
     storage = f'sqlite:///{tmp_path / "study.db"}'

@@ -1,5 +1,6 @@
 """Command-line helpers of the workspace's tools (gait_eval, gait_report, bag_info, topic_echo,
-oscillator_lab): one-line errors and checked numbers. Pure: argparse and math only.
+oscillator_lab, gait_search, scripts/walk): one-line errors, checked numbers and output
+folders. Pure: the standard library only.
 
 A bad option or value prints one line on stderr, ``PROG: error: MESSAGE``, and exits with
 status 2 (argparse's convention); no usage block, no traceback.
@@ -8,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import tempfile
+from pathlib import Path
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -60,3 +63,17 @@ def integer(low: int, high: int):
 
     parse.__name__ = 'integer'
     return parse
+
+
+def unwritable_folder(folder: Path) -> str | None:
+    """Why a new file cannot be made in `folder` (for a one-line error), or None if it can.
+
+    Probed by making a temporary file there, before a long run rather than after it."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return f'{folder} is not a folder'
+    try:
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError as exc:
+        return f'cannot write in {folder}: {exc.strerror}'
+    return None

@@ -14,6 +14,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from node_support.cli import unwritable_folder
+
 from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
@@ -104,6 +106,9 @@ def _check_args(parser, args) -> list[str]:
         parser.error(f'--startup-trials={args.startup_trials} must be >= 0')
     if args.trial is not None and (args.out is None or args.trials != 0):
         parser.error('--trial N writes a chosen trial: use it with --out and --trials 0')
+    problem = args.out and unwritable_folder(Path(args.out).absolute().parent)
+    if problem:   # before the search, which may take hours
+        parser.error(f'--out {args.out}: {problem}')
     if args.scenarios is None:
         return None
     names = [n.strip() for n in args.scenarios.split(',') if n.strip()]
@@ -321,7 +326,12 @@ def main(argv=None) -> int:
             'Search runs, oldest first (warm starts seed a new study with the previous study\'s '
             'best points):',
         ] + describe_runs(storage, args.study) + ([f'Note: {args.note}'] if args.note else [])
-        write_preset(args.out, base, best.params, header, history, space)
+        try:
+            write_preset(args.out, base, best.params, header, history, space)
+        except OSError as exc:   # e.g. the folder went away during the search
+            print(f'gait_search: cannot write {exc.filename or args.out}: {exc.strerror}',
+                  file=sys.stderr)
+            return 1
         print(f'gait_search: wrote {args.out} and {history_path(args.out)}', file=sys.stderr)
     return 0
 
