@@ -28,7 +28,6 @@ compute time. Not a test: the figures vary with what else runs on the machine.
 """
 from __future__ import annotations
 
-import argparse
 import multiprocessing
 import os
 import re
@@ -42,7 +41,12 @@ import mujoco
 import numpy as np
 import yaml
 
+from biped_sim.terrain import TerrainSpec
+from gait_tools.walk_options import MAX_DURATION_S, check_preset
+from node_support.cli import ArgumentParser, integer, names, number
+
 ROOT = Path(__file__).resolve().parents[1]
+GRAPH_EXECUTORS = ('single', 'events', 'composed')
 
 
 def raw_mujoco(steps=20000):
@@ -243,7 +247,7 @@ def load() -> str:
 def graph_ab(args) -> int:
     """Only the sync graph at 1 ms, for each executor in turn, `--repeat` rounds; `composed`:
     the three loop nodes in one process on the EventsExecutor (scripts/walk --composed)."""
-    kinds = [k.strip() for k in args.executors.split(',') if k.strip()]
+    kinds = args.executors
     print(f"sync graph at 1 ms, {'with' if args.bag else 'without'} the recorder",
           file=sys.stderr)
     print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick of each '
@@ -293,25 +297,33 @@ def realtime_rows(row, rt, what: str) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser = ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--preset', default='default')
-    parser.add_argument('--graph-seconds', type=float, default=20.0)
-    parser.add_argument('--realtime-seconds', type=float, default=60.0)
-    parser.add_argument('--search-seconds', type=float, default=60.0)
-    parser.add_argument('--period-seconds', type=float, default=5.0)
+    # the walks' durations: scripts/walk's range (gait_tools.walk_options)
+    walk_seconds = number(0.0, MAX_DURATION_S, 's', low_open=True)
+    parser.add_argument('--graph-seconds', type=walk_seconds, default=20.0)
+    parser.add_argument('--realtime-seconds', type=walk_seconds, default=60.0)
+    parser.add_argument('--search-seconds', type=number(0.0, unit='s', low_open=True),
+                        default=60.0)
+    parser.add_argument('--period-seconds', type=walk_seconds, default=5.0)
     parser.add_argument('--executor', default=None, choices=('single', 'events'),
                         help="node_support's executor for every graph run (default: "
                              "$NODE_SUPPORT_EXECUTOR, else events)")
     parser.add_argument('--graph-only', action='store_true',
                         help='only the sync graph at 1 ms (RTF, ticks/s, CPU per tick), '
                              'once per executor in --executors, --repeat rounds')
-    parser.add_argument('--executors', default='single,events,composed',
+    parser.add_argument('--executors', type=names(GRAPH_EXECUTORS),
+                        default='single,events,composed',
                         help='with --graph-only: comma-separated executors (single, events, '
                         'or composed: one process on the EventsExecutor), alternated')
-    parser.add_argument('--repeat', type=int, default=1)
+    parser.add_argument('--repeat', type=integer(1, 1000), default=1)
     parser.add_argument('--no-bag', dest='bag', action='store_false',
                         help='with --graph-only: the three nodes without the recorder')
     args = parser.parse_args(argv)
+    try:
+        check_preset(args.preset, TerrainSpec())
+    except ValueError as exc:
+        parser.error(str(exc))
     if args.graph_only:
         return graph_ab(args)
     executor = args.executor

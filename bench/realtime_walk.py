@@ -18,7 +18,6 @@ after the last and printed with the table.
 """
 from __future__ import annotations
 
-import argparse
 import os
 import re
 import signal
@@ -27,7 +26,14 @@ import sys
 import tempfile
 from pathlib import Path
 
+from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
+from biped_sim.terrain import TerrainSpec
+from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
+from gait_tools.walk_options import MAX_DURATION_S, check_preset
+from node_support.cli import ArgumentParser, integer, names, number
+
 ROOT = Path(__file__).resolve().parents[1]
+EXECUTORS = ('single', 'events')
 
 
 def raw_step_rate() -> float:
@@ -88,14 +94,25 @@ def _cell(row: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    parser.add_argument('--runs', type=int, default=5)
-    parser.add_argument('--duration', type=float, default=60.0)
-    parser.add_argument('--control-period', type=float, default=None)
-    parser.add_argument('--executors', default='single,events')
+    parser = ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--runs', type=integer(1, 1000), default=5)
+    # the ranges of scripts/walk, which each run is (gait_tools.walk_options)
+    parser.add_argument('--duration', type=number(0.0, MAX_DURATION_S, 's', low_open=True),
+                        default=60.0)
+    parser.add_argument('--control-period', type=number(*CONTROL_PERIOD_RANGE_S, 's'),
+                        default=None)
+    parser.add_argument('--executors', type=names(EXECUTORS), default='single,events')
     parser.add_argument('--preset', default='default')
     parser.add_argument('--no-bag', action='store_true')
     args = parser.parse_args(argv)
+    if args.control_period is not None:
+        problem = control_period_problem(args.control_period, PHYSICS_TIMESTEP_S)
+        if problem:
+            parser.error(f'argument --control-period: {problem}')
+    try:
+        check_preset(args.preset, TerrainSpec())
+    except ValueError as exc:
+        parser.error(str(exc))
     rows = []
     host_before = raw_step_rate()
     print('| executor | run | result | distance [m] | speed [m/s] | periods without a fresh '
@@ -104,7 +121,7 @@ def main(argv=None) -> int:
     interrupted = False
     with tempfile.TemporaryDirectory() as tmp:
         try:
-            for executor in args.executors.split(','):
+            for executor in args.executors:
                 for k in range(args.runs):
                     row = one_run(Path(tmp) / f'{executor}_{k}', args, executor)
                     row.update(executor=executor, run=k + 1)
@@ -113,7 +130,7 @@ def main(argv=None) -> int:
         except KeyboardInterrupt:
             interrupted = True
             print('\ninterrupted (Ctrl-C): the walk under way was stopped; the runs done so far:')
-    for executor in args.executors.split(','):
+    for executor in args.executors:
         mine = [r for r in rows if r['executor'] == executor and 'distance_m' in r]
         falls = sum(r['fall_s'] is not None for r in mine)
         speeds = [r['speed_mps'] for r in mine if r['fall_s'] is None]

@@ -28,7 +28,6 @@ run's own.
 """
 from __future__ import annotations
 
-import argparse
 import collections
 import os
 import random
@@ -42,6 +41,9 @@ from pathlib import Path
 
 import numpy as np
 
+from gait_tools.walk_options import check_out
+from node_support.cli import ArgumentParser, integer, names, number
+
 ROOT = Path(__file__).resolve().parents[1]
 RUN = str(ROOT / 'scripts' / 'run')
 NODES = {
@@ -53,6 +55,8 @@ NODES = {
 STEPPING = 'graph ready; stepping'
 DEADLINE_LINE = 'teardown stuck in'
 START_LIMIT_S = 60.0
+MODES = ('sync', 'realtime')
+EXECUTORS = ('events', 'single')
 
 
 def node_args(name: str, mode: str, bag: Path) -> list[str]:
@@ -149,30 +153,31 @@ def table(records: list[dict]) -> list[str]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog='shutdown_cycles', description=__doc__.split('\n')[0])
-    parser.add_argument('--cycles', type=int, default=2000)
-    parser.add_argument('--modes', default='sync,realtime')
-    parser.add_argument('--executors', default='events,single')
-    parser.add_argument('--limit-s', type=float, default=10.0,
+    parser = ArgumentParser(prog='shutdown_cycles', description=__doc__.split('\n')[0])
+    parser.add_argument('--cycles', type=integer(1, 100000), default=2000)
+    parser.add_argument('--modes', type=names(MODES), default='sync,realtime')
+    parser.add_argument('--executors', type=names(EXECUTORS), default='events,single')
+    parser.add_argument('--limit-s', type=number(0.0, unit='s', low_open=True), default=10.0,
                         help='a node still running this long after SIGINT is hung (10)')
-    parser.add_argument('--stacks-after-s', type=float, default=None,
+    parser.add_argument('--stacks-after-s', type=number(0.0, unit='s', low_open=True),
+                        default=None,
                         help='dump the native stacks (gdb) of a node still running this long '
                              'after SIGINT (none)')
-    parser.add_argument('--domain-id', type=int, default=60 + os.getpid() % 40)
+    parser.add_argument('--domain-id', type=integer(1, 101), default=60 + os.getpid() % 40)
     parser.add_argument('--seed', type=int, default=0)
     parser.add_argument('--out', default=None, help='keep the logs of failed cycles here')
     args = parser.parse_args(argv)
-    modes = args.modes.split(',')
-    executors = args.executors.split(',')
-    if args.cycles < 1 or not set(modes) <= {'sync', 'realtime'} \
-            or not set(executors) <= {'events', 'single'} or not args.limit_s > 0 \
-            or not 1 <= args.domain_id <= 101 \
-            or not (args.stacks_after_s is None or 0 < args.stacks_after_s < args.limit_s):
-        parser.error('need --cycles >= 1, --modes from sync,realtime, --executors from '
-                     'events,single, --limit-s > 0, --domain-id in [1, 101], '
-                     '--stacks-after-s in (0, --limit-s)')
+    modes, executors = args.modes, args.executors
+    if args.stacks_after_s is not None and not args.stacks_after_s < args.limit_s:
+        parser.error(f'argument --stacks-after-s: {args.stacks_after_s:g} s is not below '
+                     f'--limit-s {args.limit_s:g} s')
     if args.stacks_after_s is not None and shutil.which('gdb') is None:
         parser.error('--stacks-after-s needs gdb on the PATH')
+    if args.out:   # a folder this can make and write in (scripts/walk's check of its --out)
+        try:
+            check_out(Path(args.out), False, 0.0)
+        except ValueError as exc:
+            parser.error(str(exc))
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                ROS_DOMAIN_ID=str(args.domain_id), PYTHONUNBUFFERED='1')
     work = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix='shutdown_cycles_'))

@@ -34,7 +34,6 @@ else runs on the machine (10 minutes of sim time took about 40 minutes of wall t
 """
 from __future__ import annotations
 
-import argparse
 import os
 import re
 import shutil
@@ -46,6 +45,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from node_support.cli import ArgumentParser, integer, number
 
 ROOT = Path(__file__).resolve().parents[1]
 NODES = ('recorder_node', 'cpg_node', 'posture_controller_node', 'biped_sim_node')
@@ -234,45 +235,53 @@ def relative_change(a: float, b: float) -> float | None:
 # --------------------------------------------------------------------------- main
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog='soak', description='long sync-mode walk: memory and step-frequency drift')
-    parser.add_argument('--sim-seconds', type=float, default=600.0,
+    parser.add_argument('--sim-seconds', type=number(0.0, 86400.0, 's', low_open=True),
+                        default=600.0,
                         help='sim time of the walk [s] (default 600)')
     parser.add_argument('--preset', default=None,
                         help="walking preset (default: 'default' if it exists, else 'thesis')")
-    parser.add_argument('--sample-period', type=float, default=5.0,
+    parser.add_argument('--sample-period', type=number(0.2, 600.0, 's'), default=5.0,
                         help='wall seconds between RSS samples (default 5)')
-    parser.add_argument('--warmup-s', type=float, default=None,
+    parser.add_argument('--warmup-s', type=number(0.0, unit='s'), default=None,
                         help='sim seconds of warm-up before the memory baseline '
                         '(default min(60, sim_seconds / 5))')
-    parser.add_argument('--window-s', type=float, default=None,
+    parser.add_argument('--window-s', type=number(0.0, unit='s', low_open=True), default=None,
                         help='sim seconds of the first and last windows compared '
                         '(default min(60, sim_seconds / 3))')
-    parser.add_argument('--max-growth-mb', type=float, default=5.0,
+    parser.add_argument('--max-growth-mb', type=number(0.0, unit='MB'), default=5.0,
                         help='largest RSS growth of a node after warm-up [MB] (default 5)')
-    parser.add_argument('--max-drift', type=float, default=0.05,
+    parser.add_argument('--max-drift', type=number(0.0), default=0.05,
                         help='largest relative frequency change last vs first window '
                         '(default 0.05)')
     parser.add_argument('--out', type=Path, default=None,
                         help='run folder (must not exist; kept); default a temporary one')
     parser.add_argument('--keep', action='store_true', help='keep the temporary run folder')
-    parser.add_argument('--domain-id', type=int, default=None,
+    parser.add_argument('--domain-id', type=integer(0, 101), default=None,
                         help='ROS_DOMAIN_ID of the run (default 60 + pid %% 40)')
     args = parser.parse_args(argv)
-    if not 0 < args.sim_seconds <= 86400:
-        parser.error(f'--sim-seconds {args.sim_seconds} must be in (0, 86400]')
-    if not 0.2 <= args.sample_period <= 600:
-        parser.error(f'--sample-period {args.sample_period} must be in [0.2, 600] s')
     if args.out is not None and args.out.exists():
         parser.error(f'--out {args.out} exists; choose a new folder')
-    if args.domain_id is not None and not 0 <= args.domain_id <= 101:
-        parser.error(f'--domain-id {args.domain_id} must be in [0, 101]')
+    if args.out is not None:   # scripts/walk's own check of its --out, before anything runs
+        from gait_tools.walk_options import check_out
+        try:
+            check_out(args.out, True, args.sim_seconds)
+        except ValueError as exc:
+            parser.error(str(exc))
     args.warmup_s = min(60.0, args.sim_seconds / 5) if args.warmup_s is None else args.warmup_s
     args.window_s = min(60.0, args.sim_seconds / 3) if args.window_s is None else args.window_s
     if not 0 < args.window_s <= args.sim_seconds / 2:
         parser.error(f'--window-s {args.window_s} must be in (0, sim_seconds / 2]')
     if not 0 <= args.warmup_s < args.sim_seconds:
         parser.error(f'--warmup-s {args.warmup_s} must be in [0, sim_seconds)')
+    if args.preset is not None:   # checked as scripts/walk checks it
+        from biped_sim.terrain import TerrainSpec
+        from gait_tools.walk_options import check_preset
+        try:
+            check_preset(args.preset, TerrainSpec())
+        except ValueError as exc:
+            parser.error(str(exc))
     return args
 
 

@@ -31,6 +31,8 @@ import subprocess
 import sys
 import time
 
+from node_support.cli import ArgumentParser, integer, number
+
 TOPICS = ('/joint_states', '/left_foot/wrench', '/right_foot/wrench')
 VARIANTS = ('rclpy_defaults', 'no_handlers')
 EXECUTORS = ('single', 'events')
@@ -114,11 +116,11 @@ def cpu_seconds() -> float:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--rounds', type=int, default=3)
-    parser.add_argument('--seconds', type=float, default=10.0)
-    parser.add_argument('--rate-hz', type=float, default=333.0)
-    parser.add_argument('--domain-id', type=int, default=90 + os.getpid() % 10)
+    parser = ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--rounds', type=integer(1, 1000), default=3)
+    parser.add_argument('--seconds', type=number(0.0, unit='s', low_open=True), default=10.0)
+    parser.add_argument('--rate-hz', type=number(0.0, unit='Hz', low_open=True), default=333.0)
+    parser.add_argument('--domain-id', type=integer(0, 101), default=90 + os.getpid() % 10)
     parser.add_argument('--role', choices=('publisher', 'subscriber'), help=argparse.SUPPRESS)
     parser.add_argument('--variant', choices=VARIANTS, help=argparse.SUPPRESS)
     parser.add_argument('--executor', choices=EXECUTORS, help=argparse.SUPPRESS)
@@ -127,8 +129,6 @@ def main(argv=None) -> int:
         return publish(args.rate_hz, args.seconds)
     if args.role == 'subscriber':
         return subscribe(args.variant, args.executor, args.seconds)
-    if args.rounds < 1 or args.seconds <= 0 or args.rate_hz <= 0:
-        parser.error('--rounds must be >= 1, --seconds and --rate-hz > 0')
 
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                ROS_DOMAIN_ID=str(args.domain_id))

@@ -38,7 +38,6 @@ in process (gait_tools.harness) and spread over --jobs processes. Not a unit tes
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import multiprocessing
@@ -46,11 +45,14 @@ import os
 import sys
 import time
 import warnings
+from pathlib import Path
 
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from gait_tools.harness import ClosedLoop, Push, load_preset
-from gait_tools.robot_timing import LoopTiming, ModelError
+from gait_tools.robot_timing import LATENCY_RANGE_S, LoopTiming, ModelError
+from gait_tools.walk_options import check_preset
+from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 from posture_controller.parameters import slope_term_ablations
 
 THESIS_STIFFNESS = ModelError().ground_stiffness
@@ -64,6 +66,10 @@ SEEDS = (0, 3, 4, 5, 6)
 V_NOISE_RAD = 0.002
 V_NOISE_SEEDS = (1, 2, 3, 4, 5)
 """Height-field seeds; 1 and 2 are left out because the search's rollouts use them."""
+ROBOT_LATENCIES_MS = (0, 2, 5)
+#: --latency-ms is added to each case's own latency: the sum is the run's gait_eval
+#: --latency-ms, which robot_timing.LATENCY_RANGE_S bounds
+MAX_EXTRA_LATENCY_MS = LATENCY_RANGE_S[1] * 1e3 - max(ROBOT_LATENCIES_MS)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -139,7 +145,7 @@ def robot_cases(preset: str, duration_s: float) -> list[Case]:
     any of them)."""
     cases = []
     for period_ms in (1, 2, 5):
-        for latency_ms in (0, 2, 5):
+        for latency_ms in ROBOT_LATENCIES_MS:
             for jitter_ms in (0, 1):
                 cases.append(Case('robot', f'{period_ms} ms period, {latency_ms} ms latency'
                                   + (f', {jitter_ms} ms jitter' if jitter_ms else ''), preset,
@@ -336,22 +342,29 @@ def _case_of(result: dict) -> Case:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser = ArgumentParser(description=__doc__.split('\n')[0])
     group = parser.add_mutually_exclusive_group()
     group.add_argument('--preset', default='default', help='preset name (default)')
     group.add_argument('--params', default=None, help='a preset file')
-    parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
+    parser.add_argument('--jobs', type=integer(1, 1024), default=os.cpu_count() or 1)
     parser.add_argument('--quick', action='store_true', help='a smaller, shorter set')
     parser.add_argument('--robot-only', action='store_true',
                         help="only the real robot's timing and model error cases")
     parser.add_argument('--ablation-only', action='store_true',
                         help='only the V with the slope terms off in turn (ablation_cases)')
-    parser.add_argument('--latency-ms', type=float, default=0.0,
+    parser.add_argument('--latency-ms', type=number(0.0, MAX_EXTRA_LATENCY_MS, 'ms'),
+                        default=0.0,
                         help='every case with this command latency (and 1 ms of jitter)')
     parser.add_argument('--json', default=None, help='also write every result here')
     args = parser.parse_args(argv)
-    preset = args.params or args.preset
-    load_preset(preset)  # fail early on a bad name
+    flag, preset = ('--params', args.params) if args.params else ('--preset', args.preset)
+    try:   # fail early on a bad name, file or value, as scripts/walk does
+        check_preset(preset, TerrainSpec(), flag)
+    except ValueError as exc:
+        parser.error(str(exc))
+    problem = args.json and unwritable_folder(Path(args.json).absolute().parent)
+    if problem:   # before the runs, not after them
+        parser.error(f'--json {args.json}: {problem}')
     if args.robot_only:
         cases = robot_cases(preset, 20.0 if args.quick else 60.0)
     elif args.ablation_only:

@@ -143,9 +143,9 @@ def check_out(out: Path, bag: bool, duration_s: float) -> None:
                              f'{base} has {free / 1e9:.3g} GB free')
 
 
-def check_preset(preset: str, terrain) -> Path:
+def check_preset(preset: str, terrain, flag: str = '--preset') -> Path:
     """The params file of `preset` (a name or a file, as gait_eval reads it), after building
-    every section into its core."""
+    every section into its core; the ValueError starts with `flag` and names the preset."""
     from gait_tools.harness import ClosedLoop, load_preset
     try:
         loaded = load_preset(preset)
@@ -154,7 +154,7 @@ def check_preset(preset: str, terrain) -> Path:
             ClosedLoop(loaded, terrain)
     except ValueError as exc:
         named = str(exc).startswith(preset)   # the message names the file already
-        raise ValueError(f'--preset {exc}' if named else f'--preset {preset}: {exc}') from None
+        raise ValueError(f'{flag} {exc}' if named else f'{flag} {preset}: {exc}') from None
     return Path(loaded.source).resolve()
 
 

@@ -65,6 +65,21 @@ def integer(low: int, high: int):
     return parse
 
 
+def names(allowed):
+    """An argparse ``type``: a comma-separated list of items of `allowed`, returned as a list.
+
+    A bad item is reported as ``argument --flag: 'foo' is not one of a, b``."""
+    def parse(text: str) -> list[str]:
+        items = [item.strip() for item in text.split(',')]
+        for item in items:
+            if item not in allowed:
+                raise argparse.ArgumentTypeError(f'{item!r} is not one of {", ".join(allowed)}')
+        return items
+
+    parse.__name__ = 'names'
+    return parse
+
+
 def unwritable_folder(folder: Path) -> str | None:
     """Why a new file cannot be made in `folder` (for a one-line error), or None if it can.
 
