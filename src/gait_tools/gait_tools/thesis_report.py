@@ -901,7 +901,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         sections = build(args.out, args.fast, args.preset, args.vdp_preset, progress)
     except OSError as exc:
-        print(f'thesis_report: cannot write {args.out}: {exc}', file=sys.stderr)
+        print(f'thesis_report: cannot write {exc.filename or args.out}: {exc.strerror or exc}',
+              file=sys.stderr)
         return 1
     counts = {v: sum(s.verdict == v for s in sections) for v in VERDICTS}
     print(f'thesis_report: {args.out / "index.html"}: ' + ', '.join(

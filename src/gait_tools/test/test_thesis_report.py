@@ -73,3 +73,12 @@ def test_an_unknown_preset_exits_2(tmp_path):
     assert out.returncode == 2
     assert 'no_such_preset' in out.stderr
     assert not (tmp_path / 'page').exists()
+
+
+def test_a_page_that_cannot_be_written_is_one_line_exit_1():
+    out = subprocess.run([sys.executable, '-m', 'gait_tools.thesis_report', '--out',
+                          '/proc/page', '--fast'], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 1
+    assert 'Traceback' not in out.stderr
+    assert out.stderr.strip().splitlines()[-1] == \
+        'thesis_report: cannot write /proc/page: No such file or directory'
