@@ -10,6 +10,7 @@
 - each node starts alone through scripts/run and appears on the graph.
 """
 import json
+import os
 import re
 import signal
 import subprocess
@@ -206,31 +207,47 @@ def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):
     assert np.array_equal(t1[:n], t2) and np.array_equal(first[:n], second)
 
 
-def walking(out, ros_env):
-    """A long scripts/walk into `out`, once it shows progress: (its Popen, its process tree
-    with the four nodes in it). The tree is taken while it stands: looking for OUT in command
-    lines afterwards would miss the nodes (only the recorder's names it)."""
-    proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
-                             '--no-report'], env=ros_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    log = out / 'logs' / 'biped_sim_node.log'
-    while time.monotonic() < deadline:
-        if log.exists() and 'progress:' in log.read_text():
-            break
-        time.sleep(0.2)
-    else:
-        proc.kill()
-        pytest.fail('the walk never made progress')
-    started = descendants(proc.pid)
-    for node in NODE_EXECUTABLES:
-        assert len(processes_running(started, node)) == 1, (node, started)
-    return proc, started
+@pytest.fixture
+def walking(ros_env):
+    """`walking(out)`: a long scripts/walk into `out`, once it shows progress: (its Popen, its
+    process tree with the four nodes in it). The tree is taken while it stands: looking for OUT
+    in command lines afterwards would miss the nodes (only the recorder's names it). Whatever
+    of a walk still runs when the test ends (one that failed) is killed: its graph would go on
+    publishing on this worker's domain, into the bags of the tests after it."""
+    walks = []
+
+    def start(out):
+        proc = subprocess.Popen(['scripts/walk', '--out', str(out), '--duration', '600',
+                                 '--no-report'], env=ros_env, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        walks.append(proc)
+        deadline = time.monotonic() + 120
+        log = out / 'logs' / 'biped_sim_node.log'
+        while time.monotonic() < deadline:
+            if log.exists() and 'progress:' in log.read_text():
+                break
+            time.sleep(0.2)
+        else:
+            pytest.fail('the walk never made progress')
+        started = descendants(proc.pid)
+        for node in NODE_EXECUTABLES:
+            assert len(processes_running(started, node)) == 1, (node, started)
+        return proc, started
+
+    yield start
+    for proc in walks:
+        if proc.poll() is None:
+            tree = descendants(proc.pid)   # while its nodes are still its descendants
+            proc.kill()
+            proc.wait()
+            for executable in NODE_EXECUTABLES:
+                for pid in processes_running(tree, executable):
+                    os.kill(pid, signal.SIGKILL)
 
 
-def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
+def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, walking):
     out = tmp_path / 'interrupted'
-    proc, started = walking(out, ros_env)
+    proc, started = walking(out)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -239,10 +256,10 @@ def test_sigint_leaves_a_finalised_bag_and_no_processes(tmp_path, ros_env):
     assert summary['topics']['/joint_states']['count'] > 1000
 
 
-def test_a_walk_whose_output_reader_is_gone_leaves_no_processes(tmp_path, ros_env):
+def test_a_walk_whose_output_reader_is_gone_leaves_no_processes(tmp_path, walking):
     """The terminal or pipe reading scripts/walk goes away (a closed ssh session, `| head`):
     its next write fails and it ends, and its nodes end with it instead of running on."""
-    proc, started = walking(tmp_path / 'orphaned', ros_env)
+    proc, started = walking(tmp_path / 'orphaned')
     proc.stdout.close()
     proc.stderr.close()   # the next progress line gets EPIPE
     assert proc.wait(timeout=60) != 0
