@@ -259,7 +259,8 @@ def parse_args(argv):
                         help='run folder (must not exist; kept); default a temporary one')
     parser.add_argument('--keep', action='store_true', help='keep the temporary run folder')
     parser.add_argument('--domain-id', type=integer(0, 101), default=None,
-                        help='ROS_DOMAIN_ID of the run (default 60 + pid %% 40)')
+                        help='ROS_DOMAIN_ID of the run (default: a free one, claimed by '
+                        'scripts/walk)')
     args = parser.parse_args(argv)
     if args.out is not None and args.out.exists():
         parser.error(f'--out {args.out} exists; choose a new folder')
