@@ -1,7 +1,9 @@
 """scripts/walk checks its options before it starts anything, and short walks give a report.
 
 A bad option, value, preset or output folder gets one line naming it and exit 2, and leaves
-nothing behind: no run folder, no node. A valid walk of any length, however short, ends with
+nothing behind: no run folder, no node. Most bad values are checked on the parser scripts/walk
+runs first (gait_tools.walk_options, in process); a few go through scripts/walk itself. A valid
+walk of any length, however short, ends with
 the report and the bag line.
 """
 import json
@@ -29,13 +31,26 @@ def assert_refused(result, *words):
     assert result.stdout == ''
 
 
+def refused_in_process(capsys, argv):
+    """walk_options.main(argv), the parser scripts/walk runs first: exit 2, one 'walk: ...' line
+    on stderr, nothing on stdout (so scripts/walk starts nothing); returns the line."""
+    capsys.readouterr()
+    try:
+        status = walk_options.main(argv)
+    except SystemExit as exc:   # argparse's own errors
+        status = exc.code
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert status == 2 and out == '' and len(lines) == 1, (status, out, err)
+    assert lines[0].startswith('walk: ') and 'Traceback' not in err
+    return lines[0]
+
+
 @pytest.mark.parametrize('args, words', [
     (['--duration'], ['--duration', 'expected one argument']),
-    (['--duration', '-1'], ['--duration', '-1 is out of range', '(0, 1e+06] s']),
     (['--duration', 'abc'], ['--duration', "'abc' is not a number"]),
     (['--duration', 'nan'], ['--duration', 'nan is out of range']),
     (['--duration', '1e9'], ['--duration', '1e9 is out of range', '(0, 1e+06] s']),
-    (['--preset', 'nonexistent'], ['--preset nonexistent', 'no CPG preset', 'default']),
     (['--slope-deg', '5'], ['--slope-deg', 'slope or slope_down_up', 'not level']),
     (['--slope-deg', '90'], ['--slope-deg', '90 is out of range']),
     (['--terrain', 'slope', '--slope-deg', '90'], ['--slope-deg', '90', '[-30, 30] deg']),
@@ -45,14 +60,27 @@ def assert_refused(result, *words):
     (['--seed', 'x'], ['--seed', "'x' is not an integer"]),
     (['--terrain', 'ice'], ['--terrain', "'ice'"]),
     (['--mode', 'fast'], ['--mode', "'fast'"]),
-    (['--frobnicate'], ['--frobnicate']),
     (['--control-period', '0.0007'], ['--control-period', 'multiple of the 0.0005 s']),
     (['--control-period', '0.5'], ['--control-period', '[0.0005, 0.01] s']),
     (['--command-delay-periods', '-1'],
      ['--command-delay-periods', '-1 is out of range', '[0, 100]']),
 ])
-def test_a_bad_option_is_refused_in_one_line_before_anything_starts(ros_env, tmp_path, args,
-                                                                    words):
+def test_a_bad_option_is_refused_in_one_line(capsys, tmp_path, args, words):
+    out = tmp_path / 'run'
+    line = refused_in_process(capsys, ['--out', str(out), *args])
+    for word in words:
+        assert word in line, line
+    assert not out.exists(), 'a refused walk must not leave a run folder'
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--duration', '-1'], ['--duration', '-1 is out of range', '(0, 1e+06] s']),
+    (['--preset', 'nonexistent'], ['--preset nonexistent', 'no CPG preset', 'default']),
+    (['--frobnicate'], ['--frobnicate']),
+])
+def test_scripts_walk_refuses_a_bad_option_before_anything_starts(ros_env, tmp_path, args,
+                                                                  words):
+    """The same refusals through scripts/walk itself (the rest: in process, above)."""
     out = tmp_path / 'run'
     result = walk(ros_env, '--out', str(out), *args, timeout=60)
     assert_refused(result, *words)
