@@ -26,6 +26,15 @@ on), the node creates ~/ready (std_msgs/Empty, transient local), which a simulat
 with `/cpg_node/ready:0` in its `wait_for_topics` waits for (scripts/walk does), so the first
 targets reach the controller and the recorder. Empty (the default): ~/ready at once.
 
+Speed (cpg_generator.speed): with a gait table in the preset, the CPG steps with the table's
+row at the commanded speed, ramped at `max_acceleration`: the `speed` parameter, the
+`speed_schedule` (sim time) or a live /cmd_vel (geometry_msgs/Twist, `linear.x` [m/s]; the
+other components are not supported and get a throttled warning when non-zero), the latest of
+them. 0 is standing. A NaN/inf command is ignored and one outside the table's range clamped to
+it, each with a throttled warning naming the value; with `command_timeout` > 0, no /cmd_vel for
+that long (after one came) means speed 0 (logged once). /cpg/state says the commanded and the
+ramped speed. Without a table /cmd_vel is ignored (a throttled warning says so).
+
 Every CPG parameter of cpg_generator.params is a ROS parameter with its unit and range;
 the tonic input, the feedback gains, the standing angles, the output gains and offsets and
 the stance thresholds can be changed while running (`ros2 param set`), the others need a
@@ -33,9 +42,10 @@ restart (use a preset: --ros-args --params-file <preset>.yaml).
 """
 from __future__ import annotations
 
+import math
 import sys
 
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import Twist, WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -43,6 +53,7 @@ from cpg_generator.factory import create_cpg
 from cpg_generator.matsuoka import MAX_STEP_DT
 from cpg_generator.params import (NODE_SPECS, PARAMETER_SPECS, parameter_names,
                                   validate_parameter)
+from cpg_generator.speed import SPEED_SPECS, speed_command_from_values
 from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
@@ -60,6 +71,7 @@ INPUTS = ('joint_states', 'left_wrench', 'right_wrench')
 OWN_TOPICS = ('/cpg/joint_targets', '/cpg/state')
 
 _STANCE_SPECS = {spec.name: spec for spec in STANCE_SPECS}
+_SPEED_SPECS = {spec.name: spec for spec in SPEED_SPECS}
 
 
 class CpgNode(Node):
@@ -91,6 +103,13 @@ class CpgNode(Node):
         self.add_on_set_parameters_callback(
             spec_params.on_set_callback(STANCE_SPECS, self._validate_stance,
                                         self._apply_stance))
+        speed_values = spec_params.declare_checked(self, SPEED_SPECS)
+        try:
+            self.speed = speed_command_from_values(speed_values, self.cpg.model)
+        except ValueError as exc:
+            raise spec_params.ParameterError(str(exc)) from exc
+        self.add_on_set_parameters_callback(
+            spec_params.on_set_callback(SPEED_SPECS, self._validate_speed, self._apply_speed))
         try:
             ready_when = parse_topic_counts(node_values['ready_when_matched'],
                                             'ready_when_matched')
@@ -122,6 +141,7 @@ class CpgNode(Node):
                                  self._on_input('left_wrench'), qos)
         self.create_subscription(WrenchStamped, '/right_foot/wrench',
                                  self._on_input('right_wrench'), qos)
+        self.create_subscription(Twist, '/cmd_vel', self._on_cmd_vel, 10)
         own = {'/cpg/joint_targets': self.pub_targets, '/cpg/state': self.pub_state}
         self._ready_when = [(own[topic], count) for topic, count in ready_when]
         self.ready_publisher = None
@@ -130,6 +150,14 @@ class CpgNode(Node):
             f'mode={self.mode} joint_names={self.joint_names} stance_threshold_on='
             f'{self.feet.thresholds[0]} N stance_threshold_off={self.feet.thresholds[1]} N '
             + ' '.join(f'{k}={v}' for k, v in values.items()))
+        if self.speed is not None:
+            table = self.speed.table
+            self.get_logger().info(
+                f'gait table: rows at {list(table.speeds)} m/s, columns '
+                f'{", ".join(table.columns)}; speed={self.speed.speed} m/s speed_schedule='
+                f"'{speed_values['speed_schedule']}' max_acceleration="
+                f'{self.speed.max_acceleration} m/s^2 command_timeout='
+                f'{self.speed.command_timeout} s')
 
     def _check_ready(self) -> None:
         """Until ready: whether the writers named in ready_when_matched have their readers."""
@@ -144,7 +172,50 @@ class CpgNode(Node):
     def _validate_live(self, name, value):
         if name not in parameter_names(self.cpg.model):
             raise ValueError(f'{name} is not a parameter of the {self.cpg.model} model')
+        if self.speed is not None and name in self.speed.table.columns:
+            raise ValueError(f'{name} is set by the gait table (gait_table.{name}) at every '
+                             'speed; change the table in the preset')
         return validate_parameter(name, value)
+
+    def _validate_speed(self, name, value):
+        if name not in ('speed', 'max_acceleration', 'command_timeout'):
+            raise ValueError(f'{name} cannot change at run time; restart with it')
+        value = check(_SPEED_SPECS[name], value)
+        if self.speed is None:
+            raise ValueError(f'{name}: this preset has no gait table, so its speed cannot be '
+                             'commanded')
+        if name == 'speed' and value > self.speed.table.max_speed:
+            raise ValueError(f'speed={value} out of range [0, {self.speed.table.max_speed}] '
+                             '(m/s, the gait table)')
+        return value
+
+    def _apply_speed(self, name, value) -> None:
+        if name == 'speed':
+            self.speed.set_speed(value)
+        else:
+            setattr(self.speed, name, value)
+        self.get_logger().info(f'{name} set to {value} {_SPEED_SPECS[name].unit}')
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        """A live speed command: linear.x [m/s], checked and clamped (module docstring)."""
+        if self.speed is None:
+            self._log.warning('cmd_vel', 'this preset has no gait table: /cmd_vel is ignored')
+            return
+        others = (msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z)
+        if any(value != 0.0 for value in others):
+            self._log.warning('cmd_vel_other', '/cmd_vel: only linear.x (forward speed) is '
+                              'supported; linear.y/z and angular.x/y/z are ignored (got '
+                              f'{", ".join(f"{v:g}" for v in others)})')
+        value = msg.linear.x
+        if not math.isfinite(value):
+            self._log.warning('cmd_vel_nan', f'/cmd_vel linear.x={value}: not finite, ignored')
+            return
+        clamped = self.speed.clamp(value)
+        if clamped != value:
+            self._log.warning('cmd_vel_range', f'/cmd_vel linear.x={value:g} m/s out of range '
+                              f'[0, {self.speed.table.max_speed:g}] (the gait table): '
+                              f'{clamped:g} m/s used')
+        self.speed.command(clamped, self._last_stamp_ns or 0)
 
     def _apply(self, name, value) -> None:
         self.cpg.set_parameter(name, value)
@@ -232,14 +303,19 @@ class CpgNode(Node):
                               f'than {MAX_STEP_DT:g} s): the CPG is not integrated over the '
                               f'gap; its time base is now t = {t_ns * 1e-9:.6f} s')
             dt = 0.0
+        timed_out = self.speed is not None and self.speed.timed_out
         try:   # the same tick as the harness's (cpg_generator.tick)
             stance, diverged = cpg_tick(self.cpg, dt, angles, rates, force_left, force_right,
-                                        self.feet)
+                                        self.feet, self.speed, t_ns)
         except ValueError as exc:   # the core's own checks; nothing above should reach it
             self._log.error('input', f'{exc}; rejected: CPG not advanced, previous targets '
                             're-sent')
             self._publish(joint_state.header.stamp, *self._stance)
             return
+        if self.speed is not None and self.speed.timed_out and not timed_out:
+            self.get_logger().warning(
+                f'no /cmd_vel for {self.speed.command_timeout:g} s (command_timeout) at t = '
+                f'{t_ns * 1e-9:.3f} s: speed 0, standing')
         if diverged:
             self.get_logger().error(f'CPG diverged at t = {t_ns * 1e-9:.6f} s; reset to its '
                                     'initial state')
@@ -267,6 +343,9 @@ class CpgNode(Node):
         state.output = cpg.targets.tolist()
         state.tonic_input = float(cpg.tonic_input)
         state.frequency = float(cpg.frequency_hz)
+        speed = self.speed
+        state.commanded_speed = math.nan if speed is None else speed.commanded
+        state.speed = math.nan if speed is None else speed.ramped
         self.pub_state.publish(state)
 
 

@@ -15,6 +15,7 @@ enter with a minus sign:
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping, Sequence
 
@@ -175,7 +176,7 @@ class MatsuokaCpg:
         self._feedback = [0.0, 0.0, 0.0, 0.0]
         self._velocity_filter = VelocityFilter()
         self._load_coefficients()
-        self.conditions = cpg_conditions(params)
+        self._conditions = None
         self.warning_message = None
         if warn and params.adaptation_source == ADAPTATION_FROM_OUTPUT:
             self.warning_message = warn_if_failed(
@@ -202,8 +203,21 @@ class MatsuokaCpg:
         check_runtime_change(MODEL_MATSUOKA, name, value)
         self._params = self._params.replace(**{name: value})
         self._load_coefficients()
-        self.conditions = cpg_conditions(self._params)
         self._update_outputs()
+
+    def set_gait_values(self, values: Mapping[str, float]) -> None:
+        """Set the values of a gait table row (cpg_generator.speed, which validated them)
+        without resetting the state: time constants too, so the rhythm changes speed."""
+        self._params = _with_values(self._params, values)
+        self._load_coefficients()
+        self._update_outputs()
+
+    @property
+    def conditions(self) -> dict[str, dict]:
+        """Oscillation conditions of the parameters in force (:func:`cpg_conditions`)."""
+        if self._conditions is None or self._conditions[0] is not self._params:
+            self._conditions = (self._params, cpg_conditions(self._params))
+        return self._conditions[1]
 
     def _load_coefficients(self) -> None:
         p = self._params
@@ -383,6 +397,15 @@ class MatsuokaCpg:
         self._update_outputs()
         self._frequency_tracker.update(self.time, dt, self._hip_output)
         return self._targets_view
+
+
+def _with_values(params, values: Mapping[str, float]):
+    """A copy of the frozen parameter set `params` with `values` (checked by the caller: the
+    gait table validated every row, and a value between two valid ones is valid)."""
+    changed = copy.copy(params)
+    for name, value in values.items():
+        object.__setattr__(changed, name, value)
+    return changed
 
 
 def check_runtime_change(model: str, name: str, value) -> None:

@@ -22,6 +22,7 @@ from .matsuoka import (
     CpgDivergedError,
     MAX_STEP_DT,
     _raise_non_finite,
+    _with_values,
     check_runtime_change,
 )
 from .params import CPG_JOINT_NAMES, MODEL_VAN_DER_POL, VanDerPolCpgParams
@@ -173,6 +174,13 @@ class VanDerPolCpg:
         without resetting the state; ValueError otherwise."""
         check_runtime_change(MODEL_VAN_DER_POL, name, value)
         self._params = self._params.replace(**{name: value})
+        self._load_coefficients()
+        self._update_outputs()
+
+    def set_gait_values(self, values: Mapping[str, float]) -> None:
+        """Set the values of a gait table row (cpg_generator.speed, which validated them)
+        without resetting the state."""
+        self._params = _with_values(self._params, values)
         self._load_coefficients()
         self._update_outputs()
 

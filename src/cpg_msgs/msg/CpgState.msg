@@ -51,3 +51,9 @@ float64 tonic_input
 # Oscillation frequency estimated from the hip output's zero up-crossings [Hz];
 # 0 until two crossings have been seen.
 float64 frequency
+
+# Forward speed commanded (/cmd_vel, the speed parameter or its speed_schedule) and the ramped
+# speed the gait table is read at [m/s] (cpg_generator.speed); NaN when the preset has no gait
+# table, so its speed is not commanded.
+float64 commanded_speed
+float64 speed

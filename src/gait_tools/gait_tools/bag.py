@@ -38,7 +38,12 @@ GRAPH_TOPICS: dict[str, str] = {
     '/ground_truth/odom': 'nav_msgs/msg/Odometry',
     '/gait/status': 'cpg_msgs/msg/GaitStatus',
     '/clock': 'rosgraph_msgs/msg/Clock',
+    '/cmd_vel': 'geometry_msgs/msg/Twist',
 }
+
+#: Graph topics that carry messages only when a user sends some (live speed commands): recorded,
+#: but the recorder's readiness does not wait for a publisher of them.
+OPTIONAL_TOPICS = ('/cmd_vel',)
 
 CPG_MSGS = ('CpgState', 'GaitStatus')
 

@@ -7,7 +7,8 @@
               [--target-lag-periods N] [--mass-scale X]
               [--ground-stiffness N_PER_M] [--ground-damping NS_PER_M]
               [--ground-model total|per_point] [--friction MU]
-              [--imu-noise RAD] [--video FILE.mp4] [--json]
+              [--imu-noise RAD] [--speed V | --speed-schedule T1:V1,T2:V2,...]
+              [--video FILE.mp4] [--json]
 
 The same cores as biped_sim_node, cpg_node and posture_controller_node, composed in one
 process (gait_tools.harness), at the nodes' control period; or with what a real robot adds:
@@ -16,7 +17,10 @@ t acts from t + latency, the previous one held until then), CPG targets N period
 realtime graph's controller answers a state with the newest targets it has, usually those of
 the previous state), and model error. The JSON echoes these settings (control_period_s,
 latency_ms, jitter_ms, target_lag_periods, mass_scale, ground_stiffness,
-ground_damping, friction, imu_noise_rad, ground_model). With --json, one JSON object on
+ground_damping, friction, imu_noise_rad, ground_model). --speed and --speed-schedule command
+the forward speed of a preset with a gait table (cpg_generator.speed: the same parameters
+cpg_node reads); `command_segments` lists each commanded speed with the speed walked over the
+second half of its segment. With --json, one JSON object on
 stdout (keys documented in the README); otherwise a progress line on stderr and a readable
 summary on stdout. A fall (trunk centre below biped_sim's fall_height above the ground, or
 tilted past fall_tilt_deg) ends the run, and the metrics say so.
@@ -39,13 +43,14 @@ from pathlib import Path
 from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRANSITION_M,
                                MIN_TRANSITION_M, TERRAIN_KINDS, TerrainSpec)
 from cpg_generator.params import load_params_file
+from cpg_generator.speed import MAX_TABLE_SPEED_MPS, parse_schedule
 from biped_sim.ground_contact import GROUND_MODELS
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
 from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 
 from gait_tools import metrics
 from gait_tools.harness import (MAX_DURATION_S, MAX_PUSH_IMPULSE_NS, PUSH_DIRECTIONS, ClosedLoop,
-                                Preset, Push, load_preset)
+                                Preset, Push, check_speed_flags, load_preset, with_speed)
 from gait_tools.robot_timing import (CONTROL_PERIOD_RANGE_S, FRICTION_RANGE,
                                      GROUND_DAMPING_RANGE_NS_PER_M,
                                      GROUND_STIFFNESS_RANGE_N_PER_M, IMU_NOISE_RANGE_RAD,
@@ -82,6 +87,12 @@ def build_parser() -> ArgumentParser:
     group.add_argument('--preset', default=None,
                        help=f'preset name in share/cpg_generator/config ({DEFAULT_PRESET})')
     group.add_argument('--params', default=None, help='a preset file (ROS 2 params YAML)')
+    speed = parser.add_mutually_exclusive_group()
+    speed.add_argument('--speed', type=number(0.0, MAX_TABLE_SPEED_MPS, 'm/s'), default=None,
+                       metavar='V', help="commanded forward speed [m/s], within the preset's "
+                       'gait table (default: its nominal speed)')
+    speed.add_argument('--speed-schedule', default=None, metavar='T1:V1,T2:V2,...',
+                       help='commanded speeds [m/s] from sim times [s] on, increasing from 0')
     parser.add_argument('--push-time', type=number(0.0, MAX_DURATION_S, 's'), default=None,
                         help='push at [s], before --duration')
     parser.add_argument('--push-impulse', type=number(0.0, MAX_PUSH_IMPULSE_NS, 'N s'),
@@ -166,7 +177,13 @@ def main(argv=None) -> int:
         else:
             preset = load_preset(args.preset or DEFAULT_PRESET)
         timing, model = robot_from_args(args)
+        if args.speed_schedule is not None:
+            parse_schedule(args.speed_schedule, '--speed-schedule')
         loop = ClosedLoop(preset, terrain, timing, model)  # its errors name the preset's file
+        if args.speed is not None or args.speed_schedule is not None:
+            check_speed_flags(loop, args.speed, args.speed_schedule)
+            loop = ClosedLoop(with_speed(preset, args.speed, args.speed_schedule), terrain,
+                              timing, model)
     except ValueError as exc:
         print(f'gait_eval: error: {exc}', file=sys.stderr)
         return 2

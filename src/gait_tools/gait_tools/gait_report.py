@@ -92,6 +92,7 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
     trunk_x = _at(s.odom_t, s.trunk_position[:, 0], t)
     hip_target = _at(s.targets_t, s.targets[:, 0], t)
     lf, rf = _at(s.wrench_t, s.left_force_z, t), _at(s.wrench_t, s.right_force_z, t)
+    commanded = _at(s.cpg_t, s.commanded_speed, t) if s.cpg_t.size else np.full(t.size, np.nan)
     monitor = GaitMonitor()
     t_ns = np.round(t * 1e9).astype(np.int64)
     monitor.reset(trunk_x[0], int(t_ns[0]))
@@ -106,9 +107,10 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
         hip_target=hip_target,
         segments=None if boundaries is None else metrics.segment_metrics(
             t, trunk_x, hip_target, boundaries),
-        wall_time_s=float(wall[-1] - wall[0]) if wall.size > 1 else None)
+        wall_time_s=float(wall[-1] - wall[0]) if wall.size > 1 else None,
+        command_segments=metrics.command_segments(t, trunk_x, commanded, fall_time))
     rows = ticks[keep]
-    arrays = {'t': t, 'trunk_x': trunk_x, 'hip_target': hip_target,
+    arrays = {'t': t, 'trunk_x': trunk_x, 'hip_target': hip_target, 'commanded': commanded,
               'position': s.position[rows], 'velocity': s.velocity[rows],
               'effort': s.effort[rows], 'touchdowns': touchdowns,
               'trunk_position': _at(s.odom_t, s.trunk_position, t),
@@ -250,6 +252,10 @@ def fig_velocity(a, summary, path, window_s=0.5, marks=(), along_slope=False):
         ax.plot(t[k:] - window_s / 2, v, lw=1,
                 label=f'trunk velocity {what} ({window_s} s window)')
     ax.axhline(summary['mean_speed_mps'], color='k', ls=':', label='mean')
+    commanded = a.get('commanded')
+    if commanded is not None and not np.isnan(commanded).all():
+        ax.step(t, commanded, where='post', color='tab:red', lw=1.2,
+                label='commanded speed (cpg_node)')
     ax.set_xlabel('time [s]')
     ax.set_ylabel('forward velocity [m/s]')
     ax.grid(alpha=0.3)
@@ -345,7 +351,7 @@ FIGURES = [
     ('torques.png', 'Torques at hip, knee and ankle (Fig. 5.10-5.12)'),
     ('joint_angles.png', 'Joint angles (Fig. 5.13-5.15)'),
     ('hip_phase_portraits.png', 'Hip phase portraits: the limit cycle (Fig. 5.16)'),
-    ('body_velocity.png', 'Body velocity (Fig. 5.17)'),
+    ('body_velocity.png', 'Body velocity (Fig. 5.17) and the commanded speed'),
     ('cpg_frequency.png', 'CPG frequency over time (Fig. 5.18)'),
     ('stick_diagram.png', 'Stick diagram of the first steps (Fig. 5.7)'),
 ]

@@ -40,6 +40,8 @@ from biped_sim.terrain import SLOPE_START_M, TerrainSpec
 from cpg_generator.factory import create_cpg
 from cpg_generator.params import CPG_JOINT_NAMES, load_params_file, preset_path
 from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
+from cpg_generator.speed import (TABLE_PREFIX, check_speed, parse_schedule,
+                                 speed_command_from_values, split_speed_values)
 from cpg_generator.tick import cpg_tick
 from posture_controller import (PostureController, PostureControllerParams,
                                 trunk_angles_from_imu)
@@ -107,6 +109,37 @@ def load_preset(name_or_path: str | os.PathLike) -> Preset:
     is_file = text.endswith(('.yaml', '.yml')) or '/' in text or os.path.lexists(text)
     path = Path(text) if is_file else preset_path(text)
     return Preset(load_params_file(path), source=text if is_file else str(path))
+
+
+def with_speed(preset: Mapping[str, Mapping[str, Any]], speed: float | None = None,
+               schedule: str | None = None) -> dict:
+    """A copy of `preset` with cpg_node's `speed` or `speed_schedule` set (None: as it is),
+    a Preset's `source` kept. ClosedLoop checks them against the preset's gait table; so does
+    cpg_node."""
+    sections = {node: dict(values) for node, values in preset.items()}
+    cpg = sections.setdefault('cpg_node', {})
+    if speed is not None:
+        cpg['speed'] = speed
+    if schedule is not None:
+        cpg['speed_schedule'] = schedule
+    return Preset(sections, getattr(preset, 'source', None))
+
+
+def check_speed_flags(loop: 'ClosedLoop', speed: float | None, schedule: str | None) -> None:
+    """ValueError naming --speed or --speed-schedule when `loop`'s preset cannot follow it:
+    it has no gait table, or a speed is outside the table's range (the schedule's form is
+    cpg_generator.speed.parse_schedule's check)."""
+    flag = '--speed' if speed is not None else '--speed-schedule'
+    if speed is None and schedule is None:
+        return
+    if loop.speed is None:
+        raise ValueError(f'{flag}: this preset has no gait table, so its speed cannot be '
+                         'commanded (docs/walking.md lists the presets with one)')
+    table = loop.speed.table
+    if speed is not None:
+        check_speed(speed, table, '--speed')
+    for k, (_, value) in enumerate(parse_schedule(schedule or '', flag), start=1):
+        check_speed(value, table, f'--speed-schedule entry {k}: speed')
 
 
 def _without(section: Mapping[str, Any], keys) -> dict[str, Any]:
@@ -178,7 +211,14 @@ class ClosedLoop:
         self.terrain = terrain
         with _section('cpg_node'):
             self.feet = _feet_stance(cpg_values)
-            self.cpg = create_cpg(_without(cpg_values, CPG_NODE_ONLY))
+            speed_values, cpg_values = split_speed_values(_without(cpg_values, CPG_NODE_ONLY))
+            self.cpg = create_cpg(cpg_values)
+            self.speed = speed_command_from_values(speed_values, self.cpg.model)
+            twice = [] if self.speed is None else sorted(set(self.speed.table.columns) &
+                                                         set(cpg_values))
+            if twice:
+                raise ValueError(f'{twice[0]} is given and in the gait table ({TABLE_PREFIX}'
+                                 f'{twice[0]}): a preset gives each value once')
         with _section('posture_controller_node'):
             self.controller = PostureController(PostureControllerParams.from_dict(
                 _without(controller_values, CONTROLLER_NODE_ONLY)))
@@ -216,19 +256,24 @@ class ClosedLoop:
         in the period before), CPG targets, the CPG's neuron outputs y_e, y_f and frequency
         estimate, the controller's command, the feet's normal forces, trunk position,
         orientation (quaternion x y z w) and pitch (gait_tools.series.WalkSeries.from_trace
-        makes it the series of a recorded walk).
+        makes it the series of a recorded walk), and the commanded speed (NaN without a gait
+        table).
         """
         if not (math.isfinite(duration_s) and 0 < duration_s <= MAX_DURATION_S):
             raise ValueError(f'duration={duration_s} s out of range (0, {MAX_DURATION_S:g}]')
         sim, cpg, controller, monitor = self.sim, self.cpg, self.controller, self.monitor
+        speed = self.speed
         sim.reset()
         cpg.reset()
+        if speed is not None:
+            speed.reset()
         controller.reset()
         monitor.reset(sim.trunk_position[0], sim.time_ns)
         ticks = int(round(duration_s / sim.control_period))
         times = np.zeros(ticks + 1)
         trunk_x = np.zeros(ticks + 1)
         hip_target = np.zeros(ticks + 1)
+        commanded = np.full(ticks + 1, np.nan)
         trace = _Trace(ticks + 1) if record else None
         push_tick = None if push is None else int(round(push.time_s / sim.control_period))
         positions, velocities = sim.joint_positions, sim.joint_velocities
@@ -255,7 +300,9 @@ class ClosedLoop:
             dt = 0.0 if last_ns is None else (t_ns - last_ns) * 1e-9
             last_ns = t_ns
             cpg_tick(cpg, dt, positions[_CPG_INDEX], velocities[_CPG_INDEX], left[2], right[2],
-                     feet)
+                     feet, speed, t_ns)
+            if speed is not None:
+                commanded[n] = speed.commanded
             targets = cpg.targets
             if answered is not None:   # the controller has the targets of `lag` ticks before
                 answered.append(targets.copy())
@@ -299,6 +346,7 @@ class ClosedLoop:
         wall = time.perf_counter() - wall_start
         used = n + 1
         times, trunk_x, hip_target = times[:used], trunk_x[:used], hip_target[:used]
+        commanded = commanded[:used]
         touchdowns = [(t / 1e9, foot) for t, foot in monitor.touchdowns]
         boundaries = segment_boundaries(self.terrain)
         result = metrics.summary(
@@ -307,9 +355,12 @@ class ClosedLoop:
             hip_target=hip_target,
             segments=None if boundaries is None else metrics.segment_metrics(
                 times, trunk_x, hip_target, boundaries),
-            wall_time_s=wall)
+            wall_time_s=wall,
+            command_segments=None if speed is None else metrics.command_segments(
+                times, trunk_x, commanded, fall_time))
         if trace is not None:
             result['trace'] = trace.arrays(used)
+            result['trace']['commanded_speed'] = commanded
             result['touchdowns'] = touchdowns
         return result
 

@@ -118,9 +118,38 @@ def segment_metrics(times: np.ndarray, trunk_x: np.ndarray, hip_target: np.ndarr
     return out
 
 
+def command_segments(times: np.ndarray, trunk_x: np.ndarray, commanded: np.ndarray,
+                     fall_time_s: float | None) -> list[dict] | None:
+    """One entry per commanded speed in force [m/s], from the per-tick command `commanded`
+    (a new segment where it changes; a speed schedule's entries up to the end of the run or the
+    fall), each ``{start_s, end_s, commanded_mps, mean_speed_mps, fell}``: the forward speed of
+    the trunk over the segment's second half (None if the robot fell in it), and whether the
+    fall came in it. None when nothing was commanded (no gait table: every value NaN)."""
+    times = np.asarray(times, dtype=float)
+    commanded = np.asarray(commanded, dtype=float)
+    if commanded.size == 0 or np.isnan(commanded).all():
+        return None
+    starts = [0] + [k for k in range(1, commanded.size) if commanded[k] != commanded[k - 1]]
+    ends = starts[1:] + [commanded.size - 1]
+    result = []
+    for first, last in zip(starts, ends):
+        start_s, end_s = float(times[first]), float(times[last])
+        fell = fall_time_s is not None and last == commanded.size - 1
+        middle = 0.5 * (start_s + end_s)
+        speed = None
+        if not fell and end_s > start_s:
+            speed = float((trunk_x[last] - np.interp(middle, times, trunk_x))
+                          / (end_s - middle))
+        result.append({'start_s': start_s, 'end_s': end_s,
+                       'commanded_mps': float(commanded[first]), 'mean_speed_mps': speed,
+                       'fell': bool(fell)})
+    return result
+
+
 def summary(*, fell: bool, fall_time_s: float | None, sim_time_s: float, distance_m: float,
             touchdowns: Sequence[tuple[float, int]], times: np.ndarray, hip_target: np.ndarray,
-            segments: list[dict] | None, wall_time_s: float | None) -> dict:
+            segments: list[dict] | None, wall_time_s: float | None,
+            command_segments: list[dict] | None = None) -> dict:
     """The gait_eval / gait_report summary: the documented keys, in the documented order."""
     return {
         'fell': bool(fell),
@@ -133,6 +162,7 @@ def summary(*, fell: bool, fall_time_s: float | None, sim_time_s: float, distanc
         'cpg_frequency_hz': oscillation_frequency(times, hip_target),
         'stride_cv': stride_cv(touchdowns),
         'segments': segments,
+        'command_segments': command_segments,
         'wall_time_s': wall_time_s,
         'real_time_factor': (sim_time_s / wall_time_s) if wall_time_s else None,
     }
@@ -155,6 +185,10 @@ def summary_rows(r: Mapping) -> list[tuple[str, str]]:
     for seg in r['segments'] or []:
         rows.append((f"  {seg['name']}", f"CPG {fmt(seg['cpg_frequency_hz'], ' Hz', 2)}, "
                                          f"speed {fmt(seg['mean_speed_mps'], ' m/s')}"))
+    for seg in r.get('command_segments') or []:
+        rows.append((f"  {seg['start_s']:g}-{seg['end_s']:g} s",
+                     f"commanded {fmt(seg['commanded_mps'], ' m/s')}, second half "
+                     f"{fmt(seg['mean_speed_mps'], ' m/s')}" + (', fell' if seg['fell'] else '')))
     if r['wall_time_s'] is not None:
         rows.append(('wall time', f"{fmt(r['wall_time_s'], ' s', 2)} (real-time factor "
                                   f"{fmt(r['real_time_factor'], '', 1)})"))

@@ -24,8 +24,9 @@ subscriptions: node_support.readiness.PublisherHandshake, which says why that is
 recorder logs `ready: ...` and creates the publisher ~/ready (std_msgs/Empty, reliable,
 transient local, one message). A simulator started with `/recorder_node/ready:0` in its
 `wait_for_topics` (as scripts/walk does) does not step before that, so the bag holds the first
-tick of every topic. A topic that never gets a publisher keeps the recorder from being ready;
-it records all the same.
+tick of every topic. A topic that never gets a publisher keeps the recorder from being ready
+(it records all the same), except /cmd_vel (gait_tools.bag.OPTIONAL_TOPICS), which has one only
+while a user sends live speed commands.
 """
 from __future__ import annotations
 
@@ -35,7 +36,7 @@ import sys
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from gait_tools.bag import GRAPH_TOPICS, BagWriter
+from gait_tools.bag import GRAPH_TOPICS, OPTIONAL_TOPICS, BagWriter
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.parameters import ParameterError
@@ -89,7 +90,8 @@ class RecorderNode(Node):
         self.get_logger().info(f'recording {len(selected)} topics to {output} ({storage})')
         self.ready_publisher = None
         self._handshake = PublisherHandshake(
-            self, {topic: (sub, 1) for topic, sub in zip(selected, self._subs)})
+            self, {topic: (sub, 1) for topic, sub in zip(selected, self._subs)
+                   if topic not in OPTIONAL_TOPICS})
         self._ready_timer = self.create_timer(0.02, self._check_ready)
 
     def _check_ready(self) -> None:

@@ -40,6 +40,7 @@ class WalkSeries:
     cpg_y_extensor: np.ndarray  # (n, 4)
     cpg_y_flexor: np.ndarray
     cpg_frequency: np.ndarray   # (n,) Hz, the node's online estimate
+    commanded_speed: np.ndarray  # (n,) m/s, cpg_node's commanded speed (NaN: no gait table)
     odom_t: np.ndarray
     trunk_position: np.ndarray  # (n, 3) m, world
     trunk_orientation: np.ndarray  # (n, 4) x y z w
@@ -66,6 +67,7 @@ class WalkSeries:
                    velocity=trace['velocities'], effort=trace['efforts'], targets_t=t,
                    targets=trace['targets'], cpg_t=t, cpg_y_extensor=trace['y_extensor'],
                    cpg_y_flexor=trace['y_flexor'], cpg_frequency=trace['cpg_frequency'],
+                   commanded_speed=trace['commanded_speed'],
                    odom_t=t, trunk_position=trace['trunk'],
                    trunk_orientation=trace['trunk_orientation'], wrench_t=t,
                    left_force_z=trace['left_force'], right_force_z=trace['right_force'],
@@ -140,6 +142,7 @@ def read_walk(path: str | Path, salvage: bool = False) -> WalkSeries:
         cpg_y_extensor=cpg_field('y_extensor'),
         cpg_y_flexor=cpg_field('y_flexor'),
         cpg_frequency=np.array([m.frequency for _, m in cpg]),
+        commanded_speed=np.array([m.commanded_speed for _, m in cpg]),
         odom_t=np.array([_stamp(m) for _, m in od]) / 1e9,
         trunk_position=np.array([[m.pose.pose.position.x, m.pose.pose.position.y,
                                   m.pose.pose.position.z] for _, m in od]),

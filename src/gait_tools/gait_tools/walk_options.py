@@ -23,6 +23,8 @@ from biped_sim.terrain import (MAX_ROUGHNESS_M, MAX_SEED, MAX_SLOPE_DEG, MAX_TRA
 from biped_sim.simulator import PHYSICS_TIMESTEP_S, control_period_problem
 from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 
+from cpg_generator.speed import MAX_TABLE_SPEED_MPS, parse_schedule
+
 from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
 
 #: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
@@ -89,6 +91,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--preset', default='default',
                         help='preset name (src/cpg_generator/config/NAME.yaml) or a params '
                         'file (default: default)')
+    speed = parser.add_mutually_exclusive_group()
+    speed.add_argument('--speed', type=number(0.0, MAX_TABLE_SPEED_MPS, 'm/s'), metavar='V',
+                       help="commanded forward speed [m/s] within the preset's gait table "
+                       '(default: its nominal speed); given to cpg_node as its speed parameter')
+    speed.add_argument('--speed-schedule', dest='speed_schedule', metavar='T1:V1,T2:V2,...',
+                       help='commanded speeds [m/s] from sim times [s] on, increasing from 0; '
+                       "given to cpg_node as its speed_schedule parameter (the same run as "
+                       'gait_eval --speed-schedule in sync mode)')
     parser.add_argument('--mode', choices=MODES, default='sync', help='default sync')
     parser.add_argument('--control-period', dest='control_period', metavar='S',
                         type=number(*CONTROL_PERIOD_RANGE_S, 's'),
@@ -143,18 +153,21 @@ def check_out(out: Path, bag: bool, duration_s: float) -> None:
                              f'{base} has {free / 1e9:.3g} GB free')
 
 
-def check_preset(preset: str, terrain, flag: str = '--preset') -> Path:
+def check_preset(preset: str, terrain, flag: str = '--preset', speed: float | None = None,
+                 schedule: str | None = None) -> Path:
     """The params file of `preset` (a name or a file, as gait_eval reads it), after building
-    every section into its core; the ValueError starts with `flag` and names the preset."""
-    from gait_tools.harness import ClosedLoop, load_preset
+    every section into its core; the ValueError starts with `flag` and names the preset. A
+    `speed` or `schedule` (--speed, --speed-schedule) is checked against its gait table."""
+    from gait_tools.harness import ClosedLoop, check_speed_flags, load_preset
     try:
         loaded = load_preset(preset)
         with warnings.catch_warnings():   # e.g. eq. 4.21 for the thesis preset: cpg_node logs it
             warnings.simplefilter('ignore')
-            ClosedLoop(loaded, terrain)
+            loop = ClosedLoop(loaded, terrain)
     except ValueError as exc:
         named = str(exc).startswith(preset)   # the message names the file already
         raise ValueError(f'{flag} {exc}' if named else f'{flag} {preset}: {exc}') from None
+    check_speed_flags(loop, speed, schedule)
     return Path(loaded.source).resolve()
 
 
@@ -188,7 +201,10 @@ def parse(argv: list[str]) -> dict:
         problem = control_period_problem(args.control_period, PHYSICS_TIMESTEP_S)
         if problem:
             raise ValueError(f'--control-period: {problem}')
-    values['preset_file'] = check_preset(args.preset, terrain)
+    if args.speed_schedule is not None:
+        parse_schedule(args.speed_schedule, '--speed-schedule')
+    values['preset_file'] = check_preset(args.preset, terrain, speed=args.speed,
+                                         schedule=args.speed_schedule)
     values['report'] = args.report and args.bag
     return values
 

@@ -351,7 +351,8 @@ def short_series(ticks, dt=0.001):
         joints_t=t, joints_wall=0.1 * t, position=np.zeros((ticks, 10)),
         velocity=np.zeros((ticks, 10)), effort=np.zeros((ticks, 10)), targets_t=t,
         targets=targets, cpg_t=t, cpg_y_extensor=np.zeros((ticks, 4)),
-        cpg_y_flexor=np.zeros((ticks, 4)), cpg_frequency=np.zeros(ticks), odom_t=t,
+        cpg_y_flexor=np.zeros((ticks, 4)), cpg_frequency=np.zeros(ticks),
+        commanded_speed=np.full(ticks, np.nan), odom_t=t,
         trunk_position=trunk, trunk_orientation=quaternion, wrench_t=t,
         left_force_z=np.full(ticks, 13.0), right_force_z=np.full(ticks, 13.0), status_t=t,
         fallen=np.zeros(ticks, dtype=bool), fall_reason=[''] * ticks)

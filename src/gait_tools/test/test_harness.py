@@ -10,8 +10,8 @@ from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools import metrics
 
 KEYS = ['fell', 'fall_time_s', 'sim_time_s', 'distance_m', 'mean_speed_mps', 'steps',
-        'step_frequency_hz', 'cpg_frequency_hz', 'stride_cv', 'segments', 'wall_time_s',
-        'real_time_factor']
+        'step_frequency_hz', 'cpg_frequency_hz', 'stride_cv', 'segments', 'command_segments',
+        'wall_time_s', 'real_time_factor']
 #: gait_eval's JSON adds the timing and model the run used (ClosedLoop.settings).
 SETTINGS_KEYS = ['control_period_s', 'latency_ms', 'jitter_ms', 'target_lag_periods',
                  'mass_scale', 'ground_stiffness', 'ground_damping', 'friction', 'imu_noise_rad',
