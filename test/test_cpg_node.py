@@ -1,13 +1,17 @@
 """cpg_node as a process: one CpgState and one target message per joint state, live
 parameter changes validated."""
 import math
+import signal
 
 from drivers import MS, CpgDriver, stamp_ns
+from geometry_msgs.msg import Twist
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
-from ros_helpers import get_parameter, set_parameters, spin_until
+from ros_helpers import get_parameter, set_parameters, spin_until, wait_for_subscribers
 from sensor_msgs.msg import JointState
 
+from cpg_generator.params import load_params_file, preset_path
+from cpg_generator.speed import table_from_values
 from cpg_msgs.msg import CpgState
 from node_support.joints import CPG_JOINT_NAMES
 
@@ -109,3 +113,65 @@ def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
         longest = max(longest, consecutive)
     assert longest < 20, f'{longest + 1} consecutive states answered one by one: a backlog'
 
+
+
+def _speeds(driver):
+    return driver.states[-1].commanded_speed, driver.states[-1].speed
+
+
+def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spawn, ros_node):
+    """/cmd_vel on a preset with a gait table: linear.x is the command (ramped), NaN is
+    ignored, a value past the table's range clamped, other components warned about; with
+    command_timeout, no command for that long is speed 0."""
+    preset = preset_path('default')
+    table = table_from_values(load_params_file(preset)['cpg_node'], 'matsuoka')
+    proc = spawn(NODE + ['--ros-args', '--params-file', str(preset), '-p',
+                         'command_timeout:=0.5', '-p', 'max_acceleration:=1.0'])
+    driver = CpgDriver(ros_node)
+    cmd_vel = ros_node.create_publisher(Twist, '/cmd_vel', 10)
+    assert wait_for_subscribers(ros_node, [cmd_vel], 60)
+    driver.tick(0)
+    nominal = load_params_file(preset)['cpg_node']['speed']
+    assert _speeds(driver) == (nominal, nominal)
+
+    def command(x, t_ns, **other):
+        msg = Twist()
+        msg.linear.x = x
+        for name, value in other.items():
+            setattr(msg.angular if name.startswith('angular') else msg.linear,
+                    name.split('_')[1], value)
+        cmd_vel.publish(msg)
+        spin_until(ros_node, lambda: False, timeout=0.3)
+        driver.tick(t_ns)
+
+    command(0.05, 10 * MS)
+    assert driver.states[-1].commanded_speed == 0.05
+    command(math.nan, 20 * MS)
+    assert driver.states[-1].commanded_speed == 0.05
+    command(9.0, 30 * MS, angular_z=0.4)
+    assert driver.states[-1].commanded_speed == table.max_speed
+    command(-1.0, 40 * MS)
+    assert _speeds(driver)[0] == 0.0
+    command(0.1, 50 * MS)   # it arrived after the state of 40 ms: its time (sim time)
+    for k in range(6, 70):                  # 1 m/s^2 ramp: 0.1 m/s within 0.1 s
+        driver.tick(k * 10 * MS)
+        if k * 10 * MS - 40 * MS <= 500 * MS:
+            assert driver.states[-1].commanded_speed == 0.1, k
+    assert _speeds(driver) == (0.0, 0.0)    # 0.5 s after the last /cmd_vel: standing
+    assert proc.poll() is None
+    proc.send_signal(signal.SIGINT)
+    log = ''.join(proc.communicate(timeout=30))
+    assert 'linear.x=nan: not finite, ignored' in log
+    assert f'linear.x=9 m/s out of range [0, {table.max_speed:g}]' in log
+    assert 'only linear.x (forward speed) is supported' in log
+    assert 'no /cmd_vel for 0.5 s (command_timeout)' in log
+
+
+def test_a_preset_without_a_table_ignores_cmd_vel_and_says_nan(spawn, ros_node):
+    proc = spawn(NODE)
+    driver = CpgDriver(ros_node)
+    driver.tick(0)
+    assert all(math.isnan(v) for v in _speeds(driver))
+    bad = set_parameters(ros_node, 'cpg_node', [Parameter('speed', value=0.1)])
+    assert not bad[0].successful and 'no gait table' in bad[0].reason
+    assert proc.poll() is None

@@ -22,10 +22,10 @@ from ros_helpers import (NODE_EXECUTABLES, descendants, left_running, processes_
                          spin_until, watch_descendants)
 
 from biped_sim.terrain import TerrainSpec
-from gait_tools.bag import GRAPH_TOPICS, bag_summary, read_messages
+from gait_tools.bag import GRAPH_TOPICS, OPTIONAL_TOPICS, bag_summary, read_messages
 from gait_tools.gait_eval import DEFAULT_PRESET
 from gait_tools.gait_report import FIGURES
-from gait_tools.harness import ClosedLoop, load_preset
+from gait_tools.harness import ClosedLoop, load_preset, with_speed
 from gait_tools.series import read_walk
 
 GRAPH_SECONDS = 10.0
@@ -147,7 +147,8 @@ def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run
     expected_ns = list(np.arange(TICKS) * TICK_NS)
     log = (out / 'logs' / 'biped_sim_node.log').read_text(errors='replace')
     stalls = [line for line in log.splitlines() if 'no command for' in line]
-    for topic in GRAPH_TOPICS:
+    assert summary['topics']['/cmd_vel']['count'] == 0   # nobody sent a live command
+    for topic in set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS):
         assert summary['topics'][topic]['count'] == TICKS, \
             (topic, summary['topics'][topic]['count'], stalls[:3])
         if topic != '/effort_controller/commands':
@@ -193,8 +194,8 @@ def test_the_bag_opens_with_the_mcap_library_every_message_decodes(graph_run):
     info = yaml.safe_load((out / 'bag' / 'metadata.yaml').read_text())
     expected = {entry['topic_metadata']['name']: entry['message_count']
                 for entry in info['rosbag2_bagfile_information']['topics_with_message_count']}
-    assert counts == expected
-    assert set(counts) == set(GRAPH_TOPICS)
+    assert counts == {topic: n for topic, n in expected.items() if n}
+    assert set(counts) == set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS)
 
 
 def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):
@@ -329,3 +330,30 @@ def test_a_robot_timing_through_the_graph_equals_the_harness_with_it(ros_env, tm
         seconds, record=True)['trace']
     if len(lockstep['time_ns']) == len(trace['time_ns']):
         assert np.abs(lockstep['positions'] - trace['positions']).max() > 1e-3
+
+
+def test_a_speed_schedule_through_the_graph_equals_the_harness_with_it(ros_env, tmp_path):
+    """scripts/walk --speed-schedule gives cpg_node the schedule as a parameter: the sync run
+    is the harness's with the same schedule (a stop and a restart included), tick by tick."""
+    seconds, schedule = 6.0, '0:0.149,2:0,4:0.1'
+    out = tmp_path / 'run'
+    result = walk(ros_env, out, '--duration', str(seconds), '--speed-schedule', schedule,
+                  '--no-video')
+    assert result.returncode == 0, result.stderr[-3000:]
+    series = read_walk(out / 'bag')
+    harness = ClosedLoop(with_speed(load_preset(DEFAULT_PRESET), schedule=schedule),
+                         TerrainSpec()).run(seconds, record=True)
+    trace = harness['trace']
+    first = first_per_stamp(series.joints_t)
+    assert np.array_equal(np.round(series.joints_t[first] * 1e9).astype(np.int64),
+                          trace['time_ns'])
+    difference = np.abs(series.position[first] - trace['positions']).max()
+    assert difference < 1e-6, f'max joint position difference {difference} rad'
+    report = json.loads((out / 'report' / 'summary.json').read_text())
+    assert report['distance_m'] == pytest.approx(harness['distance_m'], abs=1e-3)
+    assert [s['commanded_mps'] for s in report['command_segments']] == [0.149, 0.0, 0.1]
+    for ours, theirs in zip(report['command_segments'], harness['command_segments']):
+        assert ours['start_s'] == pytest.approx(theirs['start_s'])
+        assert ours['mean_speed_mps'] == pytest.approx(theirs['mean_speed_mps'], abs=1e-4)
+    commanded = [m.commanded_speed for _, _, m in read_messages(out / 'bag', ['/cpg/state'])]
+    assert commanded[0] == 0.149 and commanded[-1] == 0.1

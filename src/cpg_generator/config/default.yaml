@@ -27,11 +27,15 @@ cpg_node:
     feedback_knee_velocity_gain: 0.2501  # [s] searched [0, 0.3]; base 0.5
     standing_hip_angle: -0.1896          # [rad] derived: = output_offset_hip; base 0.0
     standing_knee_angle: 0.3186          # [rad] derived: = output_offset_knee; base 0.0
-    output_gain_hip: 1.272               # derived: from hip_amplitude_rad (probe); base 1.0
-    output_gain_knee: 0.6778             # derived: from knee_amplitude_rad (probe); base 1.0
     output_offset_hip: -0.1896           # [rad] searched [-0.25, 0.15]; base 0.0
     output_offset_knee: 0.3186           # [rad] searched [0, 0.6]; base 0.0
     integration_max_step: 0.002          # [s] base 0.002
+    speed: 0.149                         # [m/s] nominal: the row searched as the default gait
+    max_acceleration: 0.2                # [m/s^2]
+    gait_table:                          # rows by speed, linear in between (cpg_generator.speed)
+      speed:            [0.0,    0.149]  # [m/s] 0: standing, targets at the output offsets
+      output_gain_hip:  [0.0,    1.272]  # the default's: from hip_amplitude_rad (probe)
+      output_gain_knee: [0.0,    0.6778] # the default's: from knee_amplitude_rad (probe)
 
 posture_controller_node:
   ros__parameters:
