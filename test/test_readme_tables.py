@@ -11,6 +11,7 @@ from biped_sim.biped_sim_node import PARAMETER_SPECS as SIM_SPECS
 from cpg_generator.params import NODE_SPECS as CPG_NODE_SPECS
 from cpg_generator.params import PARAMETER_SPECS as CPG_SPECS
 from cpg_generator.params import list_presets
+from cpg_generator.speed import COMMAND_SPECS, TABLE_SPECS
 from gait_tools.recorder_node import PARAMETER_SPECS as RECORDER_SPECS
 from posture_controller.parameters import NODE_SPECS as CONTROLLER_NODE_SPECS
 from posture_controller.parameters import PARAMETER_SPECS as CONTROLLER_SPECS
@@ -22,6 +23,7 @@ TABLES = {   # name: (README, header, which table with that header, specs)
     'biped_sim_node': ('biped_sim', HEADER, 0, SIM_SPECS),
     'cpg (both models)': ('cpg_generator', CPG_HEADER, 0, CPG_SPECS.values()),
     'cpg_node': ('cpg_generator', HEADER, 0, CPG_NODE_SPECS),
+    'cpg_node speed': ('cpg_generator', HEADER, 1, COMMAND_SPECS + TABLE_SPECS[:1]),
     'posture_controller': ('posture_controller', HEADER, 0, CONTROLLER_SPECS),
     'posture_controller_node': ('posture_controller', HEADER, 1, CONTROLLER_NODE_SPECS),
     'recorder_node': ('gait_tools', HEADER, 0, RECORDER_SPECS),

@@ -64,6 +64,14 @@ def refused_in_process(capsys, argv):
     (['--control-period', '0.5'], ['--control-period', '[0.0005, 0.01] s']),
     (['--command-delay-periods', '-1'],
      ['--command-delay-periods', '-1 is out of range', '[0, 100]']),
+    (['--speed', '0.9'], ['--speed 0.9 m/s out of range [0, ', 'the gait table']),
+    (['--speed', '-0.1'], ['--speed', '-0.1 is out of range']),
+    (['--speed-schedule', '0:0.1,x'], ["--speed-schedule entry 2 'x' is not 'T:V'"]),
+    (['--speed-schedule', '0:0.1,4:nan'], ['entry 2', 'speed nan must be a finite number']),
+    (['--speed-schedule', '0:0.1,4:0.9'], ['--speed-schedule entry 2: speed 0.9 m/s out of '
+                                           'range [0, ']),
+    (['--preset', 'van_der_pol', '--speed', '0.1'], ['--speed: this preset has no gait table']),
+    (['--speed', '0.1', '--speed-schedule', '0:0.1'], ['--speed-schedule', 'not allowed with']),
 ])
 def test_a_bad_option_is_refused_in_one_line(capsys, tmp_path, args, words):
     out = tmp_path / 'run'
@@ -77,6 +85,7 @@ def test_a_bad_option_is_refused_in_one_line(capsys, tmp_path, args, words):
     (['--duration', '-1'], ['--duration', '-1 is out of range', '(0, 1e+06] s']),
     (['--preset', 'nonexistent'], ['--preset nonexistent', 'no CPG preset', 'default']),
     (['--frobnicate'], ['--frobnicate']),
+    (['--speed-schedule', '0:0.1,3:-1'], ['--speed-schedule entry 2', 'speed -1 must be']),
 ])
 def test_scripts_walk_refuses_a_bad_option_before_anything_starts(ros_env, tmp_path, args,
                                                                   words):

@@ -23,6 +23,7 @@ setup(
             'gait_search = gait_tools.gait_search:main',
             'recorder_node = gait_tools.recorder_node:main',
             'topic_echo = gait_tools.topic_echo:main',
+            'cmd_vel_pub = gait_tools.cmd_vel_pub:main',
             'bag_info = gait_tools.bag_info:main',
             'composed_graph = gait_tools.composed_graph:main',
             'thesis_report = gait_tools.thesis_report:main',

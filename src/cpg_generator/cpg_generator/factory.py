@@ -14,6 +14,7 @@ from .params import (
     parameter_names,
     validate_parameter,
 )
+from .speed import SPEED_SPEC_NAMES, nominal_values, split_speed_values
 from .van_der_pol import VanDerPolCpg
 
 
@@ -34,8 +35,12 @@ def split_model_params(values: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
 
 def create_cpg(values: Mapping[str, Any] | None = None, **overrides) -> MatsuokaCpg | VanDerPolCpg:
     """MatsuokaCpg or VanDerPolCpg from a flat dict (``model`` key, default matsuoka) plus
-    keyword overrides. Values are validated; missing ones take their defaults."""
+    keyword overrides. Values are validated; missing ones take their defaults. A preset's
+    section with a gait table gives the CPG of its nominal gait (speed.nominal_values: the
+    table's row at its `speed`); cpg_node and the harness read the table themselves."""
     merged = dict(values or {})
+    if any(key in SPEED_SPEC_NAMES for key in merged):
+        merged = split_speed_values(nominal_values(merged))[1]
     merged.update(overrides)
     model, own = split_model_params(merged)
     if model == MODEL_MATSUOKA:

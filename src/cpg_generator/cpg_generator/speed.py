@@ -45,7 +45,7 @@ STAND_COLUMNS = ('output_gain_hip', 'output_gain_knee')
 MAX_SCHEDULE_TIME_S = 1e6
 """The latest time a speed schedule may name [s of sim time]."""
 
-SPEED_SPECS = (
+COMMAND_SPECS = (
     ParameterSpec('speed', float, 0.0, 'm/s',
                   "commanded forward speed until a /cmd_vel or a speed_schedule entry says "
                   "otherwise; 0 = stand; at most the gait table's fastest row; presets with a "
@@ -59,6 +59,10 @@ SPEED_SPECS = (
     ParameterSpec('command_timeout', float, 0.0, 's',
                   'no /cmd_vel for this long (after one came) means speed 0; 0 = off', 0.0,
                   3600.0, runtime=True),
+)
+"""cpg_node's speed command parameters."""
+
+TABLE_SPECS = (
     ParameterSpec(TABLE_PREFIX + 'speed', list, [], 'm/s',
                   'gait table: the speeds of its rows, increasing from 0 (standing); empty: '
                   'no table, the speed is not commanded', 0.0, MAX_TABLE_SPEED_MPS, item=float),
@@ -67,6 +71,9 @@ SPEED_SPECS = (
                     'speed', PARAMETER_SPECS[name].min, PARAMETER_SPECS[name].max, item=float)
       for name in TABLE_COLUMNS),
 )
+"""The gait table: its row speeds and one column per CPG parameter it may vary."""
+
+SPEED_SPECS = COMMAND_SPECS + TABLE_SPECS
 """cpg_node's speed parameters and the gait table, one spec each (node_support.spec)."""
 
 SPEED_SPEC_NAMES = tuple(spec.name for spec in SPEED_SPECS)
@@ -310,11 +317,13 @@ def speed_command_from_values(values: Mapping[str, Any], model: str) -> SpeedCom
 def nominal_values(values: Mapping[str, Any]) -> dict[str, Any]:
     """A cpg_node parameter dict's gait at its `speed` without the table: the table's row at
     `speed` as plain values, no ``gait_table.*`` and no schedule. For tools that change CPG
-    values of a preset (a sweep, a search from a base): they change that one gait."""
+    values of a preset (a sweep, a search from a base): they change that one gait. A plain
+    value set beside a column of the table (a tool's edit; a preset holds each value once,
+    gait_tools.harness refuses both) is kept."""
     model = values.get('model', PARAMETER_SPECS['model'].default)
     table = table_from_values(values, model)
     plain = {k: v for k, v in values.items()
              if not k.startswith(TABLE_PREFIX) and k != 'speed_schedule'}
     if table is not None:
-        plain.update(table.row(check(_SPECS['speed'], values.get('speed', 0.0))))
+        plain = {**table.row(check(_SPECS['speed'], values.get('speed', 0.0))), **plain}
     return plain

@@ -4,6 +4,7 @@ import pytest
 from cpg_generator.analysis import amplitude, frequency_hz, run_isolated
 from cpg_generator.factory import create_cpg
 from cpg_generator.params import load_preset
+from cpg_generator.speed import nominal_values
 from cpg_generator.rhythm import (MIN_TAU_S, PROBE_TAU_S, NotOscillating, matsuoka_for_rhythm,
                                   rhythm_of)
 
@@ -46,7 +47,7 @@ def test_rhythm_of_inverts_matsuoka_for_rhythm():
 
 
 def test_a_shape_that_settles_or_a_rhythm_out_of_range_is_refused():
-    preset = load_preset('default')
+    preset = nominal_values(load_preset('default'))   # its gait table at its nominal speed
     settles = dict(preset, adaptation_gain=0.05)   # beta below tau/tau': no rhythm (eq. 4.21)
     with pytest.raises(NotOscillating, match='settles'):
         matsuoka_for_rhythm(settles, 2.0, 0.3, 0.2)

@@ -49,6 +49,7 @@ from biped_sim.terrain import TerrainSpec  # noqa: E402
 from cpg_generator import analysis  # noqa: E402
 from cpg_generator.conditions import OscillationConditionWarning  # noqa: E402
 from cpg_generator.factory import create_cpg  # noqa: E402
+from cpg_generator.speed import nominal_values  # noqa: E402
 from cpg_generator.matsuoka_networks import MatsuokaNeuron, two_neuron_oscillator  # noqa: E402
 from cpg_generator.van_der_pol import VanDerPolOscillator  # noqa: E402
 from node_support.cli import ArgumentParser  # noqa: E402
@@ -571,7 +572,7 @@ def tonic_section(out: Path, preset_name: str, preset: Mapping, d: Durations,
                   progress: Callable[[str], None]) -> Section:
     """Fig. 5.9: tonic input u0 swept on the walking robot, output gains held (amplitude
     kept) and not held, against the isolated CPG's frequency."""
-    cpg = preset[CPG]
+    cpg = nominal_values(preset[CPG])   # the gait at its nominal speed, as the sweeps change it
     u0 = float(cpg['tonic_input'])
     rows = []
     for scale in TONIC_SCALES:

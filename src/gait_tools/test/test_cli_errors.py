@@ -110,6 +110,27 @@ def test_closed_loop_raises_only_value_error(preset, fragment):
 
 
 # ------------------------------------------------------------------- gait_eval's numbers
+@pytest.mark.parametrize('args, words', [
+    (['--speed', '0.9'], ['--speed 0.9 m/s out of range [0, ', 'the gait table']),
+    (['--speed', 'nan'], ['--speed', 'nan is out of range']),
+    (['--speed', '-0.1'], ['--speed', '-0.1 is out of range']),
+    (['--speed-schedule', '0:0.1,x'], ["--speed-schedule entry 2 'x' is not 'T:V'"]),
+    (['--speed-schedule', '2:0.1'], ['--speed-schedule entry 1', 'the first time must be 0']),
+    (['--speed-schedule', '0:0.1,4:inf'], ['entry 2', 'speed inf must be a finite number']),
+    (['--speed-schedule', '0:0.1,4:0.2,3:0.1'], ['entry 3', 'time 3 s is not after the '
+                                                 'previous 4 s']),
+    (['--speed-schedule', '0:0.1,4:0.9'], ['--speed-schedule entry 2: speed 0.9 m/s out of '
+                                           'range [0, ']),
+    (['--speed', '0.1', '--speed-schedule', '0:0.1'], ['--speed-schedule', 'not allowed with']),
+    (['--preset', 'van_der_pol', '--speed', '0.1'], ['--speed: this preset has no gait table']),
+    (['--preset', 'van_der_pol', '--speed-schedule', '0:0.1'], ['--speed-schedule: this preset has '
+                                                           'no gait table']),
+])
+def test_gait_eval_refuses_a_speed_it_cannot_command(args, words):
+    proc = run('gait_tools.gait_eval', '--duration', '0.01', *args)
+    assert_one_line(proc, 2, *words)
+
+
 def test_gait_eval_refuses_a_push_after_the_end():
     proc = run('gait_tools.gait_eval', '--duration', '3', '--push-time', '5',
                '--push-impulse', '1')

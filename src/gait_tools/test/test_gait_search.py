@@ -25,7 +25,7 @@ from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rol
                                             slope_rhythm_term, trial_score)
 from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, apply_overrides,
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
-                                          preset_overrides, search_base,
+                                          nominal_preset, preset_overrides, search_base,
                                           search_point_from_preset)
 from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, make_sampler, study_runs
 from gait_tools.harness import ClosedLoop, load_preset
@@ -338,6 +338,7 @@ def test_the_search_point_of_a_preset_maps_back_to_the_preset():
     # pd_gains (for gains inside the searched ranges; the default's stiff knee is not)
     preset = apply_overrides(load_preset('default'), {'posture_controller_node': pd_gains(MIDDLE)})
     point = search_point_from_preset(preset)
+    preset = nominal_preset(preset)   # the default's gait table at its nominal speed
     cpg_values, _ = cpg_from_search_point(point)
     for name, value in cpg_values.items():
         if isinstance(value, float):   # a key the preset lacks has the CPG's default
@@ -429,7 +430,7 @@ def test_cmaes_start_fills_what_the_point_lacks_with_the_middle_of_the_range():
     assert set(start) == {p.name for p in SEARCH_SPACE} - {'knee_bandwidth'}
 
 
-@pytest.mark.parametrize('model', ['matsuoka', 'van_der_pol'])
+@pytest.mark.parametrize('model', ['matsuoka', 'van_der_pol', 'gait_table'])
 def test_list_names_every_searched_number_and_every_scenario(capsys, model):
     from gait_tools.gait_search.cli import main
     from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
@@ -442,7 +443,7 @@ def test_list_names_every_searched_number_and_every_scenario(capsys, model):
     for p in space.parameters:
         assert any(line.startswith(f'  {p.name} [{p.low:g}, {p.high:g}]') for line in lines)
     for name in SCENARIOS:
-        mark = '*' if name in DEFAULT_SCENARIOS else ' '
+        mark = '*' if name in (space.scenarios or DEFAULT_SCENARIOS) else ' '
         assert any(line.startswith(f'{mark} {name}: ') for line in lines), name
     assert '10 deg down for 1 m, then 10 deg up, always 40 s' in '\n'.join(lines)
 
@@ -488,3 +489,50 @@ def test_a_tiny_van_der_pol_search_writes_a_preset_that_walks_the_harness(tmp_pa
     # resuming it as a Matsuoka study is refused: the scores would not compare
     assert gait_search.main(['--model', 'matsuoka', '--trials', '1', '--storage',
                              f'sqlite:///{db}', '--study', 'v', '--quiet']) == 2
+
+
+def test_a_gait_table_point_makes_a_table_around_the_base_and_maps_back():
+    """The gait_table space: standing, the base's nominal row unchanged and the searched rows
+    relative to it, the table's plain columns removed; the preset's point is the point."""
+    from cpg_generator.speed import table_from_values
+    from gait_tools.gait_search.space import (GAIT_TABLE, TABLE_ROW_SPEEDS, nominal_preset,
+                                              table_parameter_name)
+    base = search_base(load_preset('default'))
+    point = {p.name: (math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high))
+             for p in GAIT_TABLE.parameters}
+    point[table_parameter_name(0.20, 'frequency_scale')] = 1.25
+    preset = apply_overrides(base, GAIT_TABLE.overrides(point, base))
+    cpg = preset['cpg_node']
+    assert 'output_gain_hip' not in cpg and 'tau_membrane' not in cpg   # the table holds them
+    table = table_from_values(cpg, 'matsuoka')
+    nominal = nominal_preset(base)['cpg_node']
+    assert table.speeds == (0.0, 0.05, 0.10, nominal['speed'], 0.20, 0.25, 0.30)
+    assert table.row(0.0)['output_gain_hip'] == 0.0
+    for name, value in table.row(nominal['speed']).items():
+        assert value == pytest.approx(nominal[name]), name
+    assert table.row(0.20)['tau_membrane'] == pytest.approx(nominal['tau_membrane'] / 1.25)
+    back = GAIT_TABLE.point_of(preset)
+    assert back.keys() == point.keys()
+    for name, value in point.items():
+        assert back[name] == pytest.approx(value, abs=1e-9), name
+    assert set(TABLE_ROW_SPEEDS) < set(table.speeds)
+    # and the preset runs: the harness reads the table
+    result = ClosedLoop(preset, TerrainSpec()).run(0.5)
+    assert result['command_segments'][0]['commanded_mps'] == nominal['speed']
+
+
+def test_speed_tracking_scores_every_segment_and_ranks_falls_below():
+    from gait_tools.gait_search.scoring import speed_tracking_score
+
+    def result(segments, fell=False, cv=0.01):
+        return {'fell': fell, 'fall_time_s': 5.0 if fell else None, 'stride_cv': cv,
+                'command_segments': [{'commanded_mps': c, 'mean_speed_mps': v}
+                                     for c, v in segments]}
+    exact = speed_tracking_score(result([(0.2, 0.2)]), 20.0)
+    assert exact == pytest.approx(2.0 + 2.0 * 0.9)
+    assert speed_tracking_score(result([(0.2, 0.16)]), 20.0) == pytest.approx(
+        2.0 * (1 - 1 / 3) + 1.8)                               # at the 20 % tolerance
+    assert speed_tracking_score(result([(0.2, 0.0)]), 20.0) == pytest.approx(1.8)
+    steps = speed_tracking_score(result([(0.1, 0.1), (0.0, 0.02)]), 20.0)
+    assert steps == pytest.approx(2.0 * (1 + 2 / 3) / 2)     # no stride term for a schedule
+    assert speed_tracking_score(result([(0.2, 0.2)], fell=True), 20.0) == FALL_SCORE + 0.25

@@ -14,13 +14,15 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from cpg_generator.speed import split_speed_values
 from node_support.cli import unwritable_folder
 
 from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-from gait_tools.gait_search.space import MATSUOKA, SPACES, Space, search_base
+from gait_tools.gait_search.space import (CPG, MATSUOKA, SPACES, Space, apply_overrides,
+                                          nominal_preset, search_base)
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
                                           run_worker, split_trials, study_runs,
@@ -131,7 +133,7 @@ def _settle_settings(args, scenarios: list[str] | None, stored: Mapping[str, Any
              'scenarios': scenarios, 'duration_s': args.duration,
              'search_only': (None if args.search_only is None
                              else sorted(args.search_only.split(',')))}
-    defaults = {'base': DEFAULT_BASE, 'scenarios': list(DEFAULT_SCENARIOS),
+    defaults = {'base': DEFAULT_BASE, 'scenarios': list(space.scenarios or DEFAULT_SCENARIOS),
                 'duration_s': DEFAULT_DURATION_S, 'search_only': None}
     settings, conflicts = {}, []
     for key, value in asked.items():
@@ -308,7 +310,7 @@ def main(argv=None) -> int:
             f'Base preset {args.base}: values marked searched, derived or fixed were set by the '
             'search, the others are the base\'s. Floats rounded to '
             f'{SIGNIFICANT_DIGITS} significant digits, units in brackets.',
-            isolated_cpg_line(space, best.params),
+            isolated_cpg_line(space, best.params, base),
             f'The rollouts it was scored on and the search runs behind it: '
             f'{history_path(name).name}.',
         ] + ([f'Note: {args.note}'] if args.note else [])
@@ -336,12 +338,13 @@ def main(argv=None) -> int:
     return 0
 
 
-def isolated_cpg_line(space: Space, values) -> str:
-    """The preset header's line on the point's CPG alone (no feedback): its frequency and
-    left hip and knee half-ranges, measured (cpg_generator.rhythm.probe_network)."""
+def isolated_cpg_line(space: Space, values, base) -> str:
+    """The preset header's line on the point's CPG alone (no feedback) at its nominal speed:
+    its frequency and left hip and knee half-ranges, measured
+    (cpg_generator.rhythm.probe_network)."""
     from cpg_generator.rhythm import probe_network
-    cpg, _ = space.cpg_of(values)
-    probe = probe_network(cpg)
+    preset = nominal_preset(apply_overrides(base, space.overrides(values, base)))
+    probe = probe_network(split_speed_values(preset[CPG])[1])
     return (f"Isolated CPG (no feedback): {probe['frequency_hz']:.3f} Hz, hip target "
             f"+-{probe['hip_amplitude']:.3f} rad, knee +-{probe['knee_amplitude']:.3f} rad "
             '(before the joint limits).')
@@ -356,7 +359,7 @@ def describe_search(space: Space = MATSUOKA) -> list[str]:
         lines.append(f'  {p.name} [{p.low:g}, {p.high:g}]{" log" if p.log else ""}: {p.why}')
     lines.append(f'scenarios ({len(SCENARIOS)}; * = a new study\'s default, --scenarios)')
     for name, scenario in SCENARIOS.items():
-        mark = '*' if name in DEFAULT_SCENARIOS else ' '
+        mark = '*' if name in (space.scenarios or DEFAULT_SCENARIOS) else ' '
         lines.append(f'{mark} {name}: {scenario.describe()}')
     return lines
 

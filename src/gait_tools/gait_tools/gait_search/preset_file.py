@@ -112,7 +112,7 @@ def preset_text(base: Mapping[str, Mapping[str, Any]], values: Mapping[str, floa
                 header: Sequence[str], space: Space = MATSUOKA) -> str:
     """The preset file of search point `values` of `space`: `base` with the point's
     overrides, each line saying where its value comes from (format_preset)."""
-    overrides = space.overrides(values)
+    overrides = space.overrides(values, base)
     preset = apply_overrides(base, overrides)
     notes = {node: {name: _origin_comment(node, name, base.get(node, {}), overrides, space)
                     for name in section} for node, section in preset.items()}

@@ -23,6 +23,9 @@ class Scenario:
     duration_s: float | None = None  # None: the search's --duration
     timing: LoopTiming = LoopTiming()
     model: ModelError = ModelError()
+    speed_schedule: str | None = None
+    """Commanded speeds (cpg_node's speed_schedule) for a preset with a gait table; such a
+    rollout is scored on speed tracking (scoring.speed_tracking_score)."""
 
     def describe(self) -> str:
         """The rollout in words: terrain, push, duration and whatever of the robot's timing
@@ -49,6 +52,8 @@ class Scenario:
             parts.append(f'IMU noise {model.imu_noise_rad:.3g} rad')
         if model.ground_model != ModelError().ground_model:
             parts.append(f'ground constants at each sole corner ({model.ground_model})')
+        if self.speed_schedule is not None:
+            parts.append(f'commanded speeds {self.speed_schedule} [s:m/s]')
         if self.duration_s is not None:
             parts.append(f'always {self.duration_s:g} s')
         return ', '.join(parts)
@@ -91,6 +96,25 @@ def realtime_graph(name: str, period_s: float, latency_s: float, jitter_s: float
     return Scenario(name, TerrainSpec(), duration_s=40.0,
                     timing=LoopTiming(control_period_s=period_s, latency_s=latency_s,
                                       jitter_s=jitter_s, target_lag_periods=1))
+
+
+SPEED_STEPS = '0:0.10,8:0.20,16:0.25,24:0.15,32:0,40:0.05,48:0.15'
+"""Steps up and down the speed range, a stop and a restart [s:m/s], 56 s in all."""
+
+
+def speed_scenarios() -> tuple[Scenario, ...]:
+    """Rollouts for a gait table: each target speed held 20 s on level ground, and the
+    SPEED_STEPS schedule nominal, with 2 ms of latency and 1 ms of jitter, and on 3 mm uneven
+    ground."""
+    held = tuple(Scenario(f'speed_{v:.2f}', TerrainSpec(), duration_s=20.0,
+                          speed_schedule=f'0:{v:g}') for v in (0.05, 0.10, 0.15, 0.20, 0.25, 0.30))
+    return held + (
+        Scenario('speed_steps', TerrainSpec(), duration_s=56.0, speed_schedule=SPEED_STEPS),
+        Scenario('speed_steps_latency2', TerrainSpec(), duration_s=56.0,
+                 timing=LoopTiming(latency_s=0.002, jitter_s=0.001),
+                 speed_schedule=SPEED_STEPS),
+        Scenario('speed_steps_uneven', TerrainSpec('uneven', roughness_m=0.003, seed=1),
+                 duration_s=56.0, speed_schedule=SPEED_STEPS))
 
 
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
@@ -155,6 +179,7 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
     Scenario('level_soft', TerrainSpec(),
              model=ModelError(ground_stiffness=0.5 * _THESIS_STIFFNESS)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
+    *speed_scenarios(),
 )}
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
 short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V

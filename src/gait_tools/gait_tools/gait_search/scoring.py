@@ -9,7 +9,7 @@ from typing import Any
 
 from cpg_generator.conditions import OscillationConditionWarning
 
-from gait_tools.harness import ClosedLoop
+from gait_tools.harness import ClosedLoop, with_speed
 from gait_tools.gait_search.scenarios import Scenario
 
 
@@ -97,6 +97,41 @@ def slope_rhythm_term(result: Mapping[str, Any]) -> float:
     return SLOPE_RHYTHM_WEIGHT * 0.5 * (1.0 + shift)
 
 
+TRACKING_TOLERANCE = 0.2
+"""A segment tracks its command when its speed is within 20 % of it (or TRACKING_FLOOR_MPS)."""
+TRACKING_FLOOR_MPS = 0.02
+TRACKING_WEIGHT = 2.0
+"""Weight of tracking the commanded speeds in a speed rollout's score (as SPEED_WEIGHT)."""
+
+
+def speed_tracking_score(result: Mapping[str, Any], duration_s: float) -> float:
+    """Score of a rollout with commanded speeds (a gait table's, Scenario.speed_schedule).
+
+    No fall: TRACKING_WEIGHT mean_k (1 - min(e_k, 3) / 3) over the segments of
+    command_segments, e_k = |v_k - c_k| / max(0.2 c_k, 0.02 m/s) (v_k the speed over the second
+    half of segment k, c_k its command; within the target's tolerance e_k <= 1), and for one
+    held speed above 0 + STEADY_WEIGHT (1 - min(stride_cv / STEADY_CV, 1)) (a shuffle without
+    counted strides earns none of that).                                        in [0, 4]
+    Fall at t: FALL_SCORE + t / T, below any rollout without a fall.            in [-2, -1]
+    """
+    if result['fell']:
+        return FALL_SCORE + min(float(result['fall_time_s'] or 0.0) / duration_s, 1.0)
+    segments = [s for s in result['command_segments'] or [] if s['mean_speed_mps'] is not None]
+    if not segments:
+        return FALL_SCORE + 1.0
+    terms = []
+    for segment in segments:
+        commanded = segment['commanded_mps']
+        tolerance = max(TRACKING_TOLERANCE * commanded, TRACKING_FLOOR_MPS)
+        error = abs(segment['mean_speed_mps'] - commanded) / tolerance
+        terms.append(1.0 - min(error, 3.0) / 3.0)
+    score = TRACKING_WEIGHT * sum(terms) / len(terms)
+    if len(segments) == 1 and segments[0]['commanded_mps'] > 0.0:
+        cv = result['stride_cv']
+        score += 0.0 if cv is None else STEADY_WEIGHT * (1.0 - min(cv / STEADY_CV, 1.0))
+    return score
+
+
 WORST_SHARE = 0.25
 """trial_score weighs the worst quarter of the rollouts as much as all of them together."""
 
@@ -116,7 +151,7 @@ def _rollout_figures(result: Mapping[str, Any], score: float) -> dict[str, Any]:
     return {'score': score, 'fell': result['fell'], 'fall_time_s': result['fall_time_s'],
             'distance_m': result['distance_m'], 'mean_speed_mps': result['mean_speed_mps'],
             'stride_cv': result['stride_cv'], 'cpg_frequency_hz': result['cpg_frequency_hz'],
-            'skipped': False}
+            'command_segments': result['command_segments'], 'skipped': False}
 
 
 def evaluate_preset(preset: Mapping[str, Mapping[str, Any]], scenarios: Sequence[Scenario],
@@ -137,12 +172,14 @@ def evaluate_preset(preset: Mapping[str, Mapping[str, Any]], scenarios: Sequence
             rollouts[scenario.name] = {'score': gate_score, 'skipped': True}
             scores.append(gate_score)
             continue
+        commanded = scenario.speed_schedule is not None
         with warnings.catch_warnings():
             warnings.simplefilter('ignore', OscillationConditionWarning)
-            loop = ClosedLoop(preset, scenario.terrain, timing=scenario.timing,
+            loop = ClosedLoop(with_speed(preset, schedule=scenario.speed_schedule) if commanded
+                              else preset, scenario.terrain, timing=scenario.timing,
                               model=scenario.model)
         result = loop.run(duration, push=scenario.push)
-        score = rollout_score(result, duration)
+        score = (speed_tracking_score if commanded else rollout_score)(result, duration)
         scores.append(score)
         rollouts[scenario.name] = _rollout_figures(result, score)
         if gate and scenario.name == GATE_SCENARIO and score < 0.0:   # fell or did not walk

@@ -12,6 +12,8 @@ from typing import Any
 
 from biped_sim.simulator import JOINT_NAMES, BipedSim
 from cpg_generator.params import PARAMETER_SPECS
+from cpg_generator.speed import (MAX_TABLE_SPEED_MPS, STAND_COLUMNS, TABLE_COLUMNS, TABLE_PREFIX,
+                                 nominal_values, table_from_values)
 from cpg_generator.rhythm import extensor_flexor_bounds, matsuoka_for_rhythm, rhythm_of
 
 
@@ -263,8 +265,10 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     The rhythm is measured on the preset's network shape (cpg_generator.rhythm.rhythm_of) as
     cpg_from_search_point sets it, so the point maps back to the same tau, tau' and output
     gains. Values are clipped into the
-    ranges. Raises NotOscillating when the preset's network does not oscillate.
+    ranges. Raises NotOscillating when the preset's network does not oscillate. A preset with a
+    gait table gives the point of its nominal gait (nominal_preset).
     """
+    preset = nominal_preset(preset)
     cpg, controller = preset.get(CPG, {}), preset.get(CONTROLLER, {})
     ratio = float(cpg['tau_adaptation']) / float(cpg['tau_membrane'])
     lo, hi = extensor_flexor_bounds(1.0, ratio, float(cpg['adaptation_gain']))
@@ -386,7 +390,7 @@ def vdp_search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dic
     ranges): its mapped ranges are read as a half-range about an offset (the preset's offset
     plus gain times the range's centre)."""
     cpg = {name: spec.default for name, spec in PARAMETER_SPECS.items()}
-    cpg.update(preset.get(CPG, {}))
+    cpg.update(nominal_preset(preset).get(CPG, {}))
     if cpg['model'] != 'van_der_pol':
         raise ValueError(f"the preset's CPG is {cpg['model']!r}, not van_der_pol")
     point = {name: float(cpg[name]) for name in _VDP_DIRECT}
@@ -410,18 +414,23 @@ class Space:
     version: int
     parameters: tuple[SearchParameter, ...]
     fixed_cpg: Mapping[str, Any]
-    cpg_of: Callable[[Mapping[str, float]], tuple[dict[str, Any], dict]]
+    cpg_of: Callable[[Mapping[str, float], Mapping[str, Any]], tuple[dict[str, Any], dict]]
     point_of: Callable[[Mapping[str, Mapping[str, Any]]], dict[str, float]]
     derived: Mapping[str, str]
+    scenarios: tuple[str, ...] = ()
+    """A new study's rollouts; empty: scenarios.DEFAULT_SCENARIOS."""
 
     @functools.cached_property
     def by_name(self) -> dict[str, SearchParameter]:
         return {p.name: p for p in self.parameters}
 
-    def overrides(self, values: Mapping[str, float]) -> dict[str, dict[str, Any]]:
-        """Node parameters {node: {name: value}} of one point (trial params); the controller
-        keys the point lacks keep the base's values (apply_overrides)."""
-        cpg, _ = self.cpg_of(values)
+    def overrides(self, values: Mapping[str, float],
+                  base: Mapping[str, Mapping[str, Any]] | None = None
+                  ) -> dict[str, dict[str, Any]]:
+        """Node parameters {node: {name: value}} of one point (trial params) on preset `base`
+        (the gait table space's rows are relative to it); the controller keys the point lacks
+        keep the base's values (apply_overrides)."""
+        cpg, _ = self.cpg_of(values, nominal_values((base or {}).get(CPG, {})))
         return {CPG: cpg, CONTROLLER: controller_from_search_point(values)}
 
 
@@ -431,7 +440,8 @@ _PD_DERIVED = {**{f'{prefix}_kp': f'I w^2, w = {prefix}_bandwidth (pd_gains)'
                   for prefix in PD_JOINTS}}
 
 MATSUOKA = Space('matsuoka', SEARCH_SPACE_VERSION, SEARCH_SPACE, FIXED_CPG,
-                 cpg_from_search_point, search_point_from_preset, {
+                 lambda values, base: cpg_from_search_point(values),
+                 search_point_from_preset, {
                      'tau_membrane': 'from cpg_frequency_hz (probe)',
                      'tau_adaptation': 'adaptation_time_ratio * tau_membrane',
                      'output_gain_hip': 'from hip_amplitude_rad (probe)',
@@ -441,7 +451,8 @@ MATSUOKA = Space('matsuoka', SEARCH_SPACE_VERSION, SEARCH_SPACE, FIXED_CPG,
                      'standing_hip_angle': '= output_offset_hip',
                      'standing_knee_angle': '= output_offset_knee', **_PD_DERIVED})
 VAN_DER_POL = Space('van_der_pol', VDP_SEARCH_SPACE_VERSION, VDP_SEARCH_SPACE, VDP_FIXED_CPG,
-                    vdp_cpg_from_search_point, vdp_search_point_from_preset, {
+                    lambda values, base: vdp_cpg_from_search_point(values),
+                    vdp_search_point_from_preset, {
                         'vdp_angular_frequency_knee':
                             'vdp_knee_frequency_ratio * vdp_angular_frequency_hip',
                         'vdp_hip_angle_min': '= -vdp_hip_half_range_rad',
@@ -450,8 +461,146 @@ VAN_DER_POL = Space('van_der_pol', VDP_SEARCH_SPACE_VERSION, VDP_SEARCH_SPACE, V
                         'vdp_knee_angle_max': '= vdp_knee_half_range_rad',
                         'standing_hip_angle': '= output_offset_hip',
                         'standing_knee_angle': '= output_offset_knee'})
-SPACES = {space.model: space for space in (MATSUOKA, VAN_DER_POL)}
-"""The search space of each CPG model (gait_search --model)."""
+
+
+# ------------------------------------------------------------------- a gait table of the base
+GAIT_TABLE_SPACE_VERSION = 1
+"""Bumped when the gait table space's numbers or its objective change."""
+
+TABLE_ROW_SPEEDS = (0.05, 0.10, 0.20, 0.25, 0.30)
+"""The rows searched [m/s], besides standing (0) and the base's nominal row (its `speed`), which
+keep their values: the targets of the speed command (0.05-0.25 m/s, 0.30 the stretch)."""
+
+_ROW_KNOBS = (
+    ('frequency_scale', 0.7, 1.5, True, "the rhythm times this: the base's tau_membrane and "
+     "tau_adaptation divided by it (the Matsuoka network is time-scale invariant, so its "
+     'frequency scales and its shape stays). By hand x0.83-1.43 of the default walk.'),
+    ('hip_gain_scale', 0.2, 2.0, True, "the base's output_gain_hip times this: the hip swing. "
+     'x0.3 steps in place, x0 stands (measured on the default).'),
+    ('knee_gain_scale', 0.2, 2.0, True, "the base's output_gain_knee times this: the knee "
+     'swing (foot clearance).'),
+    ('hip_offset_shift', -0.1, 0.1, False, "the base's output_offset_hip plus this [rad]: "
+     'the hip posture the swing is centred on (a forward lean for speed).'),
+    ('knee_offset_shift', -0.1, 0.1, False, "the base's output_offset_knee plus this [rad]: "
+     'the knee bend.'),
+    ('hip_feedback_scale', 0.5, 1.5, True, "the base's feedback_hip_position_gain times this "
+     '(eq. 5.8): how strongly the stance hip entrains the rhythm.'),
+)
+#: The gait table columns the knobs set (cpg_generator.speed).
+TABLE_SEARCH_COLUMNS = ('tau_membrane', 'tau_adaptation', 'output_gain_hip', 'output_gain_knee',
+                        'output_offset_hip', 'output_offset_knee', 'feedback_hip_position_gain')
+
+
+def table_parameter_name(speed: float, knob: str) -> str:
+    """The searched number of one row's knob, e.g. 'v0.20_frequency_scale'."""
+    return f'v{speed:.2f}_{knob}'
+
+
+GAIT_TABLE_SEARCH = tuple(
+    SearchParameter(table_parameter_name(speed, knob), low, high, log,
+                    f'row {speed:g} m/s: {why}')
+    for speed in TABLE_ROW_SPEEDS for knob, low, high, log, why in _ROW_KNOBS)
+"""The gait table space: each searched row's knobs, relative to the base's nominal gait."""
+
+
+def _row_of(knobs: Mapping[str, float], nominal: Mapping[str, Any]) -> dict[str, float]:
+    """The table columns of one row from its knobs and the base's nominal values."""
+    def base(name):
+        return float(nominal.get(name, PARAMETER_SPECS[name].default))
+    scale = float(knobs['frequency_scale'])
+    return {'tau_membrane': base('tau_membrane') / scale,
+            'tau_adaptation': base('tau_adaptation') / scale,
+            'output_gain_hip': base('output_gain_hip') * float(knobs['hip_gain_scale']),
+            'output_gain_knee': base('output_gain_knee') * float(knobs['knee_gain_scale']),
+            'output_offset_hip': base('output_offset_hip') + float(knobs['hip_offset_shift']),
+            'output_offset_knee': base('output_offset_knee') + float(knobs['knee_offset_shift']),
+            'feedback_hip_position_gain': base('feedback_hip_position_gain')
+            * float(knobs['hip_feedback_scale'])}
+
+
+def table_cpg_from_search_point(values: Mapping[str, float], nominal: Mapping[str, Any]
+                                ) -> tuple[dict[str, Any], dict]:
+    """The cpg_node parameters of a gait table point on the base's nominal values `nominal`
+    (cpg_generator.speed.nominal_values): the gait table (standing, the searched rows and the
+    nominal row at the base's `speed`) and that `speed`. No probe."""
+    speed = float(nominal.get('speed', 0.0))
+    if not 0.0 < speed <= MAX_TABLE_SPEED_MPS or speed in TABLE_ROW_SPEEDS:
+        raise ValueError(f'the gait table search needs a base with a nominal speed in (0, '
+                         f'{MAX_TABLE_SPEED_MPS:g}] m/s other than the searched rows '
+                         f'{TABLE_ROW_SPEEDS}; the base has speed={speed:g}')
+    stand = _row_of(dict(_NEUTRAL), nominal)
+    stand.update(output_gain_hip=0.0, output_gain_knee=0.0)
+    rows = {0.0: stand, speed: _row_of(dict(_NEUTRAL), nominal)}
+    for row_speed in TABLE_ROW_SPEEDS:
+        rows[row_speed] = _row_of({knob: values[table_parameter_name(row_speed, knob)]
+                                   for knob, *_ in _ROW_KNOBS}, nominal)
+    speeds = sorted(rows)
+    cpg: dict[str, Any] = {'speed': speed, TABLE_PREFIX + 'speed': speeds}
+    for column in TABLE_SEARCH_COLUMNS:
+        cpg[TABLE_PREFIX + column] = [rows[v][column] for v in speeds]
+    return cpg, {}
+
+
+_NEUTRAL = {'frequency_scale': 1.0, 'hip_gain_scale': 1.0, 'knee_gain_scale': 1.0,
+            'hip_offset_shift': 0.0, 'knee_offset_shift': 0.0, 'hip_feedback_scale': 1.0}
+
+
+def table_search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, float]:
+    """The gait table point of `preset` (the inverse of table_cpg_from_search_point): its table
+    read at each searched row speed (a preset without one: its nominal gait at every row, the
+    output gains scaled by speed / nominal below it), relative to its nominal values; clipped
+    into the ranges."""
+    cpg = preset.get(CPG, {})
+    nominal = nominal_values(cpg)
+    table = table_from_values(cpg, cpg.get('model', 'matsuoka'))
+    speed = float(nominal.get('speed', 0.0)) or TABLE_ROW_SPEEDS[0]
+
+    def base(name):
+        return float(nominal.get(name, PARAMETER_SPECS[name].default))
+    point = {}
+    for row_speed in TABLE_ROW_SPEEDS:
+        row = {name: base(name) for name in TABLE_SEARCH_COLUMNS}
+        if table is not None:
+            row.update(table.row(row_speed))
+        else:
+            for name in STAND_COLUMNS:
+                row[name] *= min(row_speed / speed, 1.0)
+        knobs = {'frequency_scale': base('tau_membrane') / row['tau_membrane'],
+                 'hip_gain_scale': row['output_gain_hip'] / base('output_gain_hip'),
+                 'knee_gain_scale': row['output_gain_knee'] / base('output_gain_knee'),
+                 'hip_offset_shift': row['output_offset_hip'] - base('output_offset_hip'),
+                 'knee_offset_shift': row['output_offset_knee'] - base('output_offset_knee'),
+                 'hip_feedback_scale': row['feedback_hip_position_gain']
+                 / base('feedback_hip_position_gain')}
+        for knob, value in knobs.items():
+            point[table_parameter_name(row_speed, knob)] = value
+    by_name = {p.name: p for p in GAIT_TABLE_SEARCH}
+    return {name: min(max(value, by_name[name].low), by_name[name].high)
+            for name, value in point.items()}
+
+
+GAIT_TABLE = Space('gait_table', GAIT_TABLE_SPACE_VERSION, GAIT_TABLE_SEARCH, {},
+                   table_cpg_from_search_point, table_search_point_from_preset,
+                   {'speed': "the base's nominal speed: its row keeps the base's values",
+                    **{TABLE_PREFIX + name: "row knobs (v<speed>_<knob>) on the base's nominal "
+                       'values' for name in ('speed', *TABLE_SEARCH_COLUMNS)}},
+                   scenarios=('speed_0.05', 'speed_0.10', 'speed_0.20', 'speed_0.25',
+                              'speed_0.30', 'speed_steps'))
+"""A speed table for the base's gait (--model gait_table): the base's CPG and controller are
+kept, its nominal gait is the row at its `speed`, and the searched rows are scored on speed
+tracking (scoring.speed_tracking_score)."""
+
+SPACES = {space.model: space for space in (MATSUOKA, VAN_DER_POL, GAIT_TABLE)}
+"""The search space of each CPG model (gait_search --model), and of a speed table of the base's
+gait ('gait_table')."""
+
+
+def nominal_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """`preset` with its CPG at its nominal speed and no gait table (speed.nominal_values)."""
+    result = {node: dict(section) for node, section in preset.items()}
+    if CPG in result:
+        result[CPG] = nominal_values(result[CPG])
+    return result
 
 
 def search_base(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -467,11 +616,19 @@ def apply_overrides(base: Mapping[str, Mapping[str, Any]],
                     overrides: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
     """A deep copy of preset `base` with the `overrides` sections' keys replaced; a CPG of
     another model than the base's replaces the base's CPG section (none of its values are
-    the new model's)."""
+    the new model's). CPG overrides act on the base's nominal gait: a base's gait table is
+    replaced by its row at the base's speed (cpg_generator.speed.nominal_values), and a gait
+    table among the overrides takes the place of the plain values of its columns."""
     preset = {node: dict(section) for node, section in copy.deepcopy(dict(base)).items()}
     for node, section in overrides.items():
         if (node == CPG and 'model' in section
                 and section['model'] != preset.get(CPG, {}).get('model', 'matsuoka')):
             preset[CPG] = {}
+        if node == CPG and section:   # the base's gait table gives way to its nominal gait
+            preset[CPG] = nominal_values(preset.get(CPG, {}))
         preset.setdefault(node, {}).update(section)
+    cpg = preset.get(CPG, {})
+    for name in TABLE_COLUMNS:   # an overriding gait table holds its columns' values
+        if cpg.get(TABLE_PREFIX + name):
+            cpg.pop(name, None)
     return preset

@@ -16,6 +16,7 @@ from typing import Any
 
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.rhythm import NotOscillating
+from cpg_generator.speed import nominal_values
 
 from gait_tools.gait_search.scenarios import SCENARIOS
 from gait_tools.gait_search.scoring import GATE_SCENARIO, NOT_OSCILLATING_SCORE, evaluate_preset
@@ -54,7 +55,7 @@ class Objective:
         space = SPACES[self.model]
         values = suggest(trial, self.fixed, space)
         try:
-            cpg, probe = space.cpg_of(values)
+            cpg, probe = space.cpg_of(values, nominal_values(self.base.get(CPG, {})))
         except NotOscillating as exc:
             trial.set_user_attr('not_oscillating', str(exc))
             return NOT_OSCILLATING_SCORE
