@@ -7,35 +7,43 @@
 #     are the base's. Floats rounded to 4 significant digits, units in brackets.
 # Isolated CPG (no feedback): 2.650 Hz, hip target +-0.447 rad, knee +-0.201 rad (before the joint
 #     limits).
+# Its speed table (gait_table below): gait_search --model gait_table; its row at 0.149 m/s is the
+#     gait above.
 # The command, the rollouts it was scored on and the search runs behind it: default.history.txt.
 
 cpg_node:
   ros__parameters:
     model: matsuoka                      # fixed by gait_search; base matsuoka
     tonic_input: 1.0                     # [rad] fixed by gait_search; base 5.0
-    tau_membrane: 0.05812                # [s] derived: from cpg_frequency_hz (probe); base 0.15
-    tau_adaptation: 0.0654               # [s] derived: adaptation_time_ratio * tau_membrane; base 0.1
     adaptation_gain: 5.108               # searched [1.5, 6]; base 3.0
     w_extensor_flexor: 2.665             # derived: w_extensor_flexor_fraction between 1 + tau/tau' and 1 + beta; base 2.0
     w_hip_knee: 2.077                    # searched [0, 2.5]; base 1.0
     w_left_right: 2.151                  # searched [0.25, 4]; base 2.0
     w_knee_left_right: 0.0               # fixed by gait_search; base 0.0
     adaptation_source: output            # fixed by gait_search; base output
-    feedback_hip_position_gain: 2.834    # searched [0, 4]; base 0.2
     feedback_hip_velocity_gain: 0.1276   # [s] searched [0, 0.3]; base 0.2
     feedback_knee_position_gain: 0.4372  # searched [0, 2]; base 0.5
     feedback_knee_velocity_gain: 0.2501  # [s] searched [0, 0.3]; base 0.5
-    standing_hip_angle: -0.1896          # [rad] derived: = output_offset_hip; base 0.0
-    standing_knee_angle: 0.3186          # [rad] derived: = output_offset_knee; base 0.0
-    output_offset_hip: -0.1896           # [rad] searched [-0.25, 0.15]; base 0.0
-    output_offset_knee: 0.3186           # [rad] searched [0, 0.6]; base 0.0
     integration_max_step: 0.002          # [s] base 0.002
-    speed: 0.149                         # [m/s] nominal: the row searched as the default gait
-    max_acceleration: 0.2                # [m/s^2]
-    gait_table:                          # rows by speed, linear in between (cpg_generator.speed)
-      speed:            [0.0,    0.149]  # [m/s] 0: standing, targets at the output offsets
-      output_gain_hip:  [0.0,    1.272]  # the default's: from hip_amplitude_rad (probe)
-      output_gain_knee: [0.0,    0.6778] # the default's: from knee_amplitude_rad (probe)
+    speed: 0.149                         # [m/s] nominal: the gait above, the table's row at 0.149
+    max_acceleration: 0.2                # [m/s^2] the commanded speed is ramped at this
+    # The gait table (cpg_generator.speed): rows by commanded speed, linear in between; 0 is
+    # standing. Found by gait_search --model gait_table (default.history.txt, second part); the
+    # row at 0.149 is study rt12's gait: tau_membrane from cpg_frequency_hz (probe), tau_adaptation
+    # = adaptation_time_ratio * tau_membrane, the output gains from the probe's amplitudes, the
+    # output offsets and feedback_hip_position_gain searched, the standing angles = the offsets
+    # (thesis base: tau 0.15, tau' 0.1, gains 1, offsets 0, standing angles 0, K_hp 0.2).
+    gait_table:
+      speed:                      [     0.0,     0.05,      0.1,    0.149,      0.2,     0.25,      0.3]  # [m/s]
+      tau_membrane:               [ 0.05812,  0.06751,  0.05812,  0.05812,  0.05679,   0.0555,  0.05423]  # [s]
+      tau_adaptation:             [  0.0654,  0.07597,   0.0654,   0.0654,   0.0639,  0.06245,  0.06102]  # [s]
+      output_gain_hip:            [     0.0,   0.5717,   0.8904,    1.272,    1.404,     1.55,    1.711]
+      output_gain_knee:           [     0.0,    0.647,   0.6778,   0.6778,    0.625,   0.5763,   0.5313]
+      output_offset_hip:          [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1852,  -0.1808,  -0.1764]  # [rad]
+      output_offset_knee:         [  0.3186,   0.3186,   0.3186,   0.3186,   0.3283,    0.338,   0.3477]  # [rad]
+      standing_hip_angle:         [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1852,  -0.1808,  -0.1764]  # [rad]
+      standing_knee_angle:        [  0.3186,   0.3186,   0.3186,   0.3186,   0.3283,    0.338,   0.3477]  # [rad]
+      feedback_hip_position_gain: [   2.834,    2.418,    2.834,    2.834,    2.597,    2.379,     2.18]
 
 posture_controller_node:
   ros__parameters:

@@ -318,9 +318,10 @@ def main(argv=None) -> int:
             f'How {name} was found: gait_search, written {_now()} by',
             f'  {command}',
             f'Objective: gait_tools.gait_search.scoring.trial_score ({space.model} search '
-            f'space v{settings["search_space_version"]}) of the rollout scores (rollout_score) '
-            'over '
-            f'{", ".join(scenarios)}, {args.duration:g} s each.',
+            f'space v{settings["search_space_version"]}) of the rollout scores (rollout_score; '
+            'speed_tracking_score for rollouts with commanded speeds) over '
+            f'{", ".join(scenarios)}, {args.duration:g} s each unless the rollout sets its own '
+            '(gait_search --list).',
             f'{which.capitalize()} {best.number} of study {args.study!r} ({len(complete)} '
             f'complete trials; the best scores {study.best_value:+.4f}), score '
             f'{best.value:+.4f}; its rollouts:',

@@ -479,16 +479,18 @@ _ROW_KNOBS = (
      'x0.3 steps in place, x0 stands (measured on the default).'),
     ('knee_gain_scale', 0.2, 2.0, True, "the base's output_gain_knee times this: the knee "
      'swing (foot clearance).'),
-    ('hip_offset_shift', -0.1, 0.1, False, "the base's output_offset_hip plus this [rad]: "
-     'the hip posture the swing is centred on (a forward lean for speed).'),
-    ('knee_offset_shift', -0.1, 0.1, False, "the base's output_offset_knee plus this [rad]: "
-     'the knee bend.'),
+    ('hip_offset_shift', -0.1, 0.1, False, "the base's output_offset_hip and standing_hip_angle "
+     'plus this [rad]: the hip posture the swing and the feedback are centred on (a forward '
+     'lean for speed).'),
+    ('knee_offset_shift', -0.1, 0.1, False, "the base's output_offset_knee and "
+     'standing_knee_angle plus this [rad]: the knee bend.'),
     ('hip_feedback_scale', 0.5, 1.5, True, "the base's feedback_hip_position_gain times this "
      '(eq. 5.8): how strongly the stance hip entrains the rhythm.'),
 )
 #: The gait table columns the knobs set (cpg_generator.speed).
 TABLE_SEARCH_COLUMNS = ('tau_membrane', 'tau_adaptation', 'output_gain_hip', 'output_gain_knee',
-                        'output_offset_hip', 'output_offset_knee', 'feedback_hip_position_gain')
+                        'output_offset_hip', 'output_offset_knee', 'standing_hip_angle',
+                        'standing_knee_angle', 'feedback_hip_position_gain')
 
 
 def table_parameter_name(speed: float, knob: str) -> str:
@@ -514,6 +516,9 @@ def _row_of(knobs: Mapping[str, float], nominal: Mapping[str, Any]) -> dict[str,
             'output_gain_knee': base('output_gain_knee') * float(knobs['knee_gain_scale']),
             'output_offset_hip': base('output_offset_hip') + float(knobs['hip_offset_shift']),
             'output_offset_knee': base('output_offset_knee') + float(knobs['knee_offset_shift']),
+            'standing_hip_angle': base('standing_hip_angle') + float(knobs['hip_offset_shift']),
+            'standing_knee_angle': base('standing_knee_angle')
+            + float(knobs['knee_offset_shift']),
             'feedback_hip_position_gain': base('feedback_hip_position_gain')
             * float(knobs['hip_feedback_scale'])}
 
