@@ -3,9 +3,9 @@
     cmd_vel_pub SPEED [--rate HZ] [--duration S | --once]
 
 Publishes geometry_msgs/Twist with linear.x = SPEED [m/s] (everything else 0) at --rate Hz
-(default 10) until Ctrl-C, for --duration seconds of wall time, or once (after a reader has
-matched, so the one message is not lost). What `ros2 topic pub -r 10 /cmd_vel
-geometry_msgs/msg/Twist "{linear: {x: SPEED}}"` does on a ROS install. cpg_node clamps a speed
+(default 10) until Ctrl-C, for --duration seconds of wall time, or once (sent when every
+reader the graph knows is matched, and acknowledged by each). What `ros2 topic pub -r 10
+/cmd_vel geometry_msgs/msg/Twist "{linear: {x: SPEED}}"` does on a ROS install. cpg_node clamps a speed
 outside its gait table's range and warns; with its command_timeout set, stopping this
 publisher makes the robot stand after that long.
 
@@ -19,6 +19,7 @@ import time
 
 import rclpy
 from geometry_msgs.msg import Twist
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 
 from node_support.cli import ArgumentParser, number
@@ -48,15 +49,19 @@ def main(argv=None) -> int:
     msg.linear.x = float(args.speed)
     try:
         if args.once:
+            # every reader the graph knows must be matched by this writer first (a writer can
+            # match a reader up to ~200 ms after discovery: node_support.readiness), then the
+            # reliable message is acknowledged by each before the process ends
             deadline = time.monotonic() + ONCE_WAIT_S
-            while publisher.get_subscription_count() == 0:
+            while not 0 < node.count_subscribers('/cmd_vel') <= \
+                    publisher.get_subscription_count():
                 if time.monotonic() > deadline:
                     print(f'cmd_vel_pub: no reader of /cmd_vel within {ONCE_WAIT_S:g} s',
                           file=sys.stderr)
                     return 1
                 rclpy.spin_once(node, timeout_sec=0.05)
             publisher.publish(msg)
-            rclpy.spin_once(node, timeout_sec=0.2)   # let the reliable writer deliver it
+            publisher.wait_for_all_acked(Duration(seconds=ONCE_WAIT_S))
             return 0
         node.create_timer(1.0 / args.rate, lambda: publisher.publish(msg))
         end = None if args.duration is None else time.monotonic() + args.duration
