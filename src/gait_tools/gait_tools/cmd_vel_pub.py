@@ -5,9 +5,9 @@
 Publishes geometry_msgs/Twist with linear.x = SPEED [m/s] (everything else 0) at --rate Hz
 (default 10) until Ctrl-C, for --duration seconds of wall time, or once (sent when every
 reader the graph knows is matched, and acknowledged by each). What `ros2 topic pub -r 10
-/cmd_vel geometry_msgs/msg/Twist "{linear: {x: SPEED}}"` does on a ROS install. cpg_node clamps a speed
-outside its gait table's range and warns; with its command_timeout set, stopping this
-publisher makes the robot stand after that long.
+/cmd_vel geometry_msgs/msg/Twist "{linear: {x: SPEED}}"` does on a ROS install. cpg_node
+clamps a speed outside its gait table's range and warns; with its command_timeout set,
+stopping this publisher makes the robot stand after that long.
 
 Exit status: 0; 1 with --once when no reader appeared within 10 s; 2 for a bad option (one
 line `cmd_vel_pub: error: ...`); 130 on Ctrl-C.
