@@ -536,3 +536,10 @@ def test_speed_tracking_scores_every_segment_and_ranks_falls_below():
     steps = speed_tracking_score(result([(0.1, 0.1), (0.0, 0.02)]), 20.0)
     assert steps == pytest.approx(2.0 * (1 + 2 / 3) / 2)     # no stride term for a schedule
     assert speed_tracking_score(result([(0.2, 0.2)], fell=True), 20.0) == FALL_SCORE + 0.25
+
+
+def test_a_gait_table_search_needs_a_base_with_a_nominal_speed(tmp_path, capsys):
+    from gait_tools.gait_search.cli import main
+    assert main(['--model', 'gait_table', '--base', 'thesis', '--storage',
+                 f'sqlite:///{tmp_path / "s.db"}', '--trials', '1', '--quiet']) == 2
+    assert 'needs a base with a nominal speed' in capsys.readouterr().err

@@ -21,8 +21,8 @@ from gait_tools.harness import load_preset
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, describe_rollouts, history_path,
                                                 write_preset)
 from gait_tools.gait_search.scenarios import DEFAULT_SCENARIOS, SCENARIOS
-from gait_tools.gait_search.space import (CPG, MATSUOKA, SPACES, Space, apply_overrides,
-                                          nominal_preset, search_base)
+from gait_tools.gait_search.space import (CPG, GAIT_TABLE, MATSUOKA, SPACES, Space,
+                                          apply_overrides, nominal_preset, search_base)
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
                                           run_worker, split_trials, study_runs,
@@ -182,6 +182,8 @@ def main(argv=None) -> int:
     space = SPACES[settings['model']]
     try:
         base = search_base(load_preset(args.base))
+        if space is GAIT_TABLE:   # its rows are relative to the base's nominal gait
+            space.overrides(space.point_of(base), base)
     except (ValueError, FileNotFoundError) as exc:
         print(f'gait_search: error: {exc}', file=sys.stderr)
         return 2
