@@ -132,7 +132,7 @@ def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spa
     assert wait_for_subscribers(ros_node, [cmd_vel], 60)
     driver.tick(0)
     nominal = load_params_file(preset)['cpg_node']['speed']
-    assert _speeds(driver) == (nominal, nominal)
+    assert driver.states[-1].speed_commanded and _speeds(driver) == (nominal, nominal)
 
     def command(x, t_ns, **other):
         msg = Twist()
@@ -167,11 +167,11 @@ def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spa
     assert 'no /cmd_vel for 0.5 s (command_timeout)' in log
 
 
-def test_a_preset_without_a_table_ignores_cmd_vel_and_says_nan(spawn, ros_node):
+def test_a_preset_without_a_table_ignores_cmd_vel_and_says_so(spawn, ros_node):
     proc = spawn(NODE)
     driver = CpgDriver(ros_node)
     driver.tick(0)
-    assert all(math.isnan(v) for v in _speeds(driver))
+    assert not driver.states[-1].speed_commanded and _speeds(driver) == (0.0, 0.0)
     bad = set_parameters(ros_node, 'cpg_node', [Parameter('speed', value=0.1)])
     assert not bad[0].successful and 'no gait table' in bad[0].reason
     assert proc.poll() is None

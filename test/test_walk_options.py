@@ -169,7 +169,8 @@ def test_the_options_reach_the_shell_as_assignments():
                                   '/tmp/walk-options-test']) == 0
     values = dict(line.split('=', 1) for line in buffer.getvalue().splitlines())
     assert set(values) == {'terrain', 'slope_deg', 'transition_m', 'roughness', 'seed',
-                           'duration', 'preset', 'preset_file', 'mode', 'control_period',
+                           'duration', 'preset', 'preset_file', 'speed', 'speed_schedule',
+                           'mode', 'control_period',
                            'command_delay_periods', 'out', 'report', 'video', 'bag', 'composed'}
     assert values['slope_deg'] == '-5.0' and values['roughness'] == '0.0'
     assert values['composed'] == '0'

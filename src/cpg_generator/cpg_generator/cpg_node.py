@@ -344,8 +344,9 @@ class CpgNode(Node):
         state.tonic_input = float(cpg.tonic_input)
         state.frequency = float(cpg.frequency_hz)
         speed = self.speed
-        state.commanded_speed = math.nan if speed is None else speed.commanded
-        state.speed = math.nan if speed is None else speed.ramped
+        state.speed_commanded = speed is not None
+        state.commanded_speed = 0.0 if speed is None else speed.commanded
+        state.speed = 0.0 if speed is None else speed.ramped
         self.pub_state.publish(state)
 
 

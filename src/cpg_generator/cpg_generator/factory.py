@@ -14,7 +14,7 @@ from .params import (
     parameter_names,
     validate_parameter,
 )
-from .speed import SPEED_SPEC_NAMES, nominal_values, split_speed_values
+from .speed import SPEED_SPEC_NAMES, nominal_cpg_values
 from .van_der_pol import VanDerPolCpg
 
 
@@ -40,7 +40,7 @@ def create_cpg(values: Mapping[str, Any] | None = None, **overrides) -> Matsuoka
     table's row at its `speed`); cpg_node and the harness read the table themselves."""
     merged = dict(values or {})
     if any(key in SPEED_SPEC_NAMES for key in merged):
-        merged = split_speed_values(nominal_values(merged))[1]
+        merged = nominal_cpg_values(merged)
     merged.update(overrides)
     model, own = split_model_params(merged)
     if model == MODEL_MATSUOKA:

@@ -30,6 +30,7 @@ from typing import Any
 from .analysis import amplitude, frequency_hz, is_oscillating, run_isolated
 from .conditions import OscillationConditionWarning
 from .factory import create_cpg
+from .speed import nominal_cpg_values
 
 PROBE_TAU_S = 0.05
 """tau of the probe run that measures a network shape's frequency and amplitudes [s]."""
@@ -109,10 +110,12 @@ def matsuoka_for_rhythm(network: Mapping[str, Any], frequency_hz: float,
     the module's docstring), and the probe's measurements.
 
     tau'/tau is `adaptation_time_ratio`, or the network's own. Everything else (weights, beta,
-    u0, offsets, feedback gains) is kept. Raises NotOscillating when the shape does not
+    u0, offsets, feedback gains) is kept; a cpg_node section with a gait table is its nominal
+    gait (speed.nominal_cpg_values). Raises NotOscillating when the shape does not
     oscillate or the rhythm needs a tau below MIN_TAU_S or an output gain beyond
     +-MAX_OUTPUT_GAIN.
     """
+    network = nominal_cpg_values(network)
     if adaptation_time_ratio is None:
         adaptation_time_ratio = (float(network['tau_adaptation'])
                                  / float(network['tau_membrane']))
@@ -135,6 +138,7 @@ def rhythm_of(values: Mapping[str, Any]) -> dict[str, float]:
     'knee_amplitude_rad'} of the isolated CPG of the Matsuoka `values`, measured through the
     same probe (so matsuoka_for_rhythm of the result gives back the same tau and gains).
     Raises NotOscillating when its shape settles."""
+    values = nominal_cpg_values(values)
     tau = float(values['tau_membrane'])
     probe = probe_shape(values, float(values['tau_adaptation']) / tau)
     return {'frequency_hz': PROBE_TAU_S * probe['frequency_hz'] / tau,

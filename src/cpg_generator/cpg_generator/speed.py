@@ -327,3 +327,9 @@ def nominal_values(values: Mapping[str, Any]) -> dict[str, Any]:
     if table is not None:
         plain = {**table.row(check(_SPECS['speed'], values.get('speed', 0.0))), **plain}
     return plain
+
+
+def nominal_cpg_values(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The CPG parameters alone of a cpg_node section at its nominal speed: nominal_values
+    without the speed parameters (what create_cpg takes)."""
+    return split_speed_values(nominal_values(values))[1]

@@ -4,7 +4,7 @@ import pytest
 from cpg_generator.analysis import amplitude, frequency_hz, run_isolated
 from cpg_generator.factory import create_cpg
 from cpg_generator.params import load_preset
-from cpg_generator.speed import nominal_values
+from cpg_generator.speed import nominal_cpg_values, nominal_values
 from cpg_generator.rhythm import (MIN_TAU_S, PROBE_TAU_S, NotOscillating, matsuoka_for_rhythm,
                                   rhythm_of)
 
@@ -30,7 +30,8 @@ def test_the_cpg_asked_for_a_rhythm_has_it(frequency, hip, knee):
 
 
 def test_only_tau_and_the_output_gains_change_and_the_time_ratio_is_kept():
-    preset = load_preset('default')
+    preset = nominal_cpg_values(load_preset('default'))   # its nominal gait, as the function
+    assert 'tau_membrane' in preset                       # takes a section with a gait table
     values, _ = matsuoka_for_rhythm(preset, 1.5, 0.3, 0.2)
     changed = {k for k in preset if values[k] != preset[k]}
     assert changed <= {'tau_membrane', 'tau_adaptation', 'output_gain_hip', 'output_gain_knee'}

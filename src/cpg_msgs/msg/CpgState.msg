@@ -52,8 +52,11 @@ float64 tonic_input
 # 0 until two crossings have been seen.
 float64 frequency
 
+# Whether the speed is commanded: false when the preset has no gait table (cpg_generator.speed);
+# both speeds are then 0.
+bool speed_commanded
+
 # Forward speed commanded (/cmd_vel, the speed parameter or its speed_schedule) and the ramped
-# speed the gait table is read at [m/s] (cpg_generator.speed); NaN when the preset has no gait
-# table, so its speed is not commanded.
+# speed the gait table is read at [m/s].
 float64 commanded_speed
 float64 speed

@@ -142,7 +142,8 @@ def read_walk(path: str | Path, salvage: bool = False) -> WalkSeries:
         cpg_y_extensor=cpg_field('y_extensor'),
         cpg_y_flexor=cpg_field('y_flexor'),
         cpg_frequency=np.array([m.frequency for _, m in cpg]),
-        commanded_speed=np.array([m.commanded_speed for _, m in cpg]),
+        commanded_speed=np.array([m.commanded_speed if m.speed_commanded else np.nan
+                                  for _, m in cpg]),
         odom_t=np.array([_stamp(m) for _, m in od]) / 1e9,
         trunk_position=np.array([[m.pose.pose.position.x, m.pose.pose.position.y,
                                   m.pose.pose.position.z] for _, m in od]),

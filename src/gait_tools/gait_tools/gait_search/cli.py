@@ -14,7 +14,6 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from cpg_generator.speed import split_speed_values
 from node_support.cli import unwritable_folder
 
 from gait_tools.harness import load_preset
@@ -347,7 +346,7 @@ def isolated_cpg_line(space: Space, values, base) -> str:
     (cpg_generator.rhythm.probe_network)."""
     from cpg_generator.rhythm import probe_network
     preset = nominal_preset(apply_overrides(base, space.overrides(values, base)))
-    probe = probe_network(split_speed_values(preset[CPG])[1])
+    probe = probe_network(preset[CPG])
     return (f"Isolated CPG (no feedback): {probe['frequency_hz']:.3f} Hz, hip target "
             f"+-{probe['hip_amplitude']:.3f} rad, knee +-{probe['knee_amplitude']:.3f} rad "
             '(before the joint limits).')
