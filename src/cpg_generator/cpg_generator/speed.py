@@ -77,6 +77,7 @@ SPEED_SPECS = COMMAND_SPECS + TABLE_SPECS
 """cpg_node's speed parameters and the gait table, one spec each (node_support.spec)."""
 
 SPEED_SPEC_NAMES = tuple(spec.name for spec in SPEED_SPECS)
+_SPECS = {spec.name: spec for spec in SPEED_SPECS}
 
 
 class GaitTable:
@@ -293,9 +294,6 @@ class SpeedCommand:
         if self.ramped != self._applied:
             cpg.set_gait_values(self.table.row(self.ramped))
             self._applied = self.ramped
-
-
-_SPECS = {spec.name: spec for spec in SPEED_SPECS}
 
 
 def speed_command_from_values(values: Mapping[str, Any], model: str) -> SpeedCommand | None:
