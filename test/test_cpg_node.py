@@ -158,6 +158,12 @@ def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spa
         if k * 10 * MS - 40 * MS <= 500 * MS:
             assert driver.states[-1].commanded_speed == 0.1, k
     assert _speeds(driver) == (0.0, 0.0)    # 0.5 s after the last /cmd_vel: standing
+    too_fast = set_parameters(ros_node, 'cpg_node', [Parameter('speed', value=0.9)])
+    assert not too_fast[0].successful
+    assert f'speed 0.9 m/s out of range [0, {table.max_speed:g}]' in too_fast[0].reason
+    assert set_parameters(ros_node, 'cpg_node', [Parameter('speed', value=0.1)])[0].successful
+    driver.tick(70 * 10 * MS)
+    assert driver.states[-1].commanded_speed == 0.1
     assert proc.poll() is None
     proc.send_signal(signal.SIGINT)
     log = ''.join(proc.communicate(timeout=30))

@@ -53,7 +53,7 @@ from cpg_generator.factory import create_cpg
 from cpg_generator.matsuoka import MAX_STEP_DT
 from cpg_generator.params import (NODE_SPECS, PARAMETER_SPECS, parameter_names,
                                   validate_parameter)
-from cpg_generator.speed import SPEED_SPECS, speed_command_from_values
+from cpg_generator.speed import SPEED_SPECS, check_speed, speed_command_from_values
 from cpg_generator.tick import cpg_tick
 from cpg_msgs.msg import CpgState
 from node_support import parameters as spec_params
@@ -184,10 +184,7 @@ class CpgNode(Node):
         if self.speed is None:
             raise ValueError(f'{name}: this preset has no gait table, so its speed cannot be '
                              'commanded')
-        if name == 'speed' and value > self.speed.table.max_speed:
-            raise ValueError(f'speed={value} out of range [0, {self.speed.table.max_speed}] '
-                             '(m/s, the gait table)')
-        return value
+        return check_speed(value, self.speed.table) if name == 'speed' else value
 
     def _apply_speed(self, name, value) -> None:
         if name == 'speed':
