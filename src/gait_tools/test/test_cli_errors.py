@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import assert_one_line
+from cli_helpers import assert_one_line, run_in_process
 from rosbags.typesys.store import Nodetype
 
 from biped_sim.model import JOINT_NAMES
@@ -57,14 +57,16 @@ FILE_PROBLEMS = [
 
 @pytest.mark.parametrize('name, problem', FILE_PROBLEMS)
 def test_gait_eval_params_names_a_bad_file_and_its_problem(bad_files, name, problem):
-    proc = run('gait_tools.gait_eval', '--params', bad_files / name, '--duration', '0.01')
+    proc = run_in_process('gait_tools.gait_eval', '--params', bad_files / name,
+                          '--duration', '0.01')
     assert_one_line(proc, 2, 'gait_eval: error:', str(bad_files / name), problem)
 
 
 @pytest.mark.parametrize('name, problem', [('notes.txt', 'not a ROS 2 params file'),
                                            ('folder', 'is a folder')])
 def test_gait_eval_preset_reports_an_existing_path_as_a_file(bad_files, name, problem):
-    proc = run('gait_tools.gait_eval', '--preset', name, '--duration', '0.01', cwd=bad_files)
+    proc = run_in_process('gait_tools.gait_eval', '--preset', name, '--duration', '0.01',
+                          cwd=bad_files)
     line = assert_one_line(proc, 2, name, problem)
     assert 'no CPG preset named' not in line
 
@@ -84,7 +86,7 @@ def test_a_bad_value_in_a_preset_file_names_the_file_and_the_parameter(tmp_path,
     with pytest.raises(ValueError, match='stance_threshold_on') as error:
         ClosedLoop(load_preset(str(path)), TerrainSpec())
     assert str(path) in str(error.value) and '[0.0, 1000.0]' in str(error.value)
-    proc = run('gait_tools.gait_eval', '--params', path, '--duration', '0.01')
+    proc = run_in_process('gait_tools.gait_eval', '--params', path, '--duration', '0.01')
     assert_one_line(proc, 2, str(path), 'stance_threshold_on', 'allowed')
 
 
@@ -127,11 +129,12 @@ def test_closed_loop_raises_only_value_error(preset, fragment):
                                                            'no gait table']),
 ])
 def test_gait_eval_refuses_a_speed_it_cannot_command(args, words):
-    proc = run('gait_tools.gait_eval', '--duration', '0.01', *args)
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.01', *args)
     assert_one_line(proc, 2, *words)
 
 
 def test_gait_eval_refuses_a_push_after_the_end():
+    # through the command line, as a user runs it (the other gait_eval cases run in process)
     proc = run('gait_tools.gait_eval', '--duration', '3', '--push-time', '5',
                '--push-impulse', '1')
     assert_one_line(proc, 2, '--push-time', '5', '--duration', '3')
@@ -150,21 +153,23 @@ def test_gait_eval_refuses_a_push_after_the_end():
 ])
 def test_gait_eval_numbers_out_of_range_name_the_flag_and_the_range(flag, value):
     # the flag comes last: it overrides the short, valid run before it
-    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--push-time', '0.01',
-               '--push-impulse', '1', f'{flag}={value}')
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.05', '--push-time', '0.01',
+                          '--push-impulse', '1', f'{flag}={value}')
     assert_one_line(proc, 2, 'gait_eval: error:', flag, value, 'allowed')
 
 
 def test_gait_eval_refuses_a_control_period_off_the_physics_step():
-    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--control-period', '0.0012')
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.05',
+                          '--control-period', '0.0012')
     assert_one_line(proc, 2, '--control-period', '0.0012', 'multiple of the 0.0005 s')
 
 
 def test_gait_eval_echoes_the_timing_and_model_it_ran_with():
-    proc = run('gait_tools.gait_eval', '--duration', '0.05', '--json', '--control-period',
-               '0.002', '--latency-ms', '3', '--jitter-ms', '1', '--mass-scale', '0.9',
-               '--ground-stiffness', '80000', '--ground-damping', '50', '--friction', '0.6',
-               '--imu-noise', '0.01', '--target-lag-periods', '1')
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.05', '--json',
+                          '--control-period', '0.002', '--latency-ms', '3', '--jitter-ms', '1',
+                          '--mass-scale', '0.9', '--ground-stiffness', '80000',
+                          '--ground-damping', '50', '--friction', '0.6', '--imu-noise', '0.01',
+                          '--target-lag-periods', '1')
     assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
     assert {k: result[k] for k in ('control_period_s', 'latency_ms', 'jitter_ms',
@@ -293,7 +298,7 @@ BROKEN = ['missing', 'cut', 'unfinished', 'corrupt_meta', 'empty_mcap', 'not_a_b
 @pytest.mark.parametrize('name', BROKEN)
 def test_bag_info_cannot_read_names_the_bag_in_one_line(walk_bag, tmp_path, name):
     path, hint = broken_bags(tmp_path, walk_bag)[name]
-    proc = run('gait_tools.bag_info', path)
+    proc = run_in_process('gait_tools.bag_info', path)
     assert_one_line(proc, 2, f'bag_info: cannot read {path}: ', hint)
     with pytest.raises(BagReadError, match=f'cannot read {path}'):
         bag_summary(path)
@@ -324,7 +329,7 @@ def test_salvaging_a_finalised_bag_reads_the_same_as_rosbags(walk_bag):
 
 
 def test_bag_info_salvages_a_truncated_bag(cut_bag):
-    proc = run('gait_tools.bag_info', cut_bag, '--salvage', '--json')
+    proc = run_in_process('gait_tools.bag_info', cut_bag, '--salvage', '--json')
     assert proc.returncode == 0 and 'Traceback' not in proc.stderr, proc.stderr
     summary = json.loads(proc.stdout)
     counts = [info['count'] for info in summary['topics'].values()]
@@ -332,7 +337,7 @@ def test_bag_info_salvages_a_truncated_bag(cut_bag):
     assert max(counts) - min(counts) <= 1 and 500 < min(counts) < 3000
     assert set(summary['topics']) == set(TOPICS)
     assert len(summary['salvage']) == 1 and 'truncated' in summary['salvage'][0]
-    text = run('gait_tools.bag_info', cut_bag, '--salvage')
+    text = run_in_process('gait_tools.bag_info', cut_bag, '--salvage')
     assert text.returncode == 0 and 'Salvaged:' in text.stdout
 
 
@@ -465,14 +470,14 @@ def test_a_report_without_an_opengl_backend_says_so_and_writes_the_rest(tmp_path
 
 
 def test_gait_eval_refuses_a_video_in_a_missing_folder(tmp_path):
-    proc = run('gait_tools.gait_eval', '--duration', '0.1', '--video',
-               tmp_path / 'missing' / 'walk.mp4')
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.1', '--video',
+                          tmp_path / 'missing' / 'walk.mp4')
     assert_one_line(proc, 2, 'gait_eval: error: --video', 'is not a folder')
 
 
 def test_gait_eval_refuses_a_video_in_a_folder_it_cannot_write_in():
     # /proc takes no new files, even from root: found before the run, not after it
-    proc = run('gait_tools.gait_eval', '--duration', '0.1', '--video', '/proc/walk.mp4')
+    proc = run_in_process('gait_tools.gait_eval', '--duration', '0.1', '--video', '/proc/walk.mp4')
     assert_one_line(proc, 2, 'gait_eval: error: --video /proc/walk.mp4', 'cannot write in /proc')
 
 
