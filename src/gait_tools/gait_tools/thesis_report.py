@@ -56,6 +56,7 @@ from node_support.cli import ArgumentParser  # noqa: E402
 from posture_controller.parameters import slope_term_ablations  # noqa: E402
 
 from gait_tools import gait_report  # noqa: E402
+from gait_tools.gait_search.scoring import climbed  # noqa: E402
 from gait_tools.gait_search.space import apply_overrides  # noqa: E402
 from gait_tools.harness import ClosedLoop, load_preset  # noqa: E402
 from gait_tools.robot_timing import ModelError  # noqa: E402
@@ -445,14 +446,8 @@ def _segments(r: dict) -> dict:
 
 
 def _climbs(r: dict, up: dict) -> bool:
-    """Whether a slope_down_up run crossed the V: no fall, and it walked up the upslope
-    (at least CLIMB_M, at a walking speed), not only stepped in place at its foot."""
-    speed, duration = up.get('mean_speed_mps') or 0.0, up.get('duration_s') or 0.0
-    return not r['fell'] and speed >= WALKING_SPEED_MPS and speed * duration >= CLIMB_M
-
-
-CLIMB_M = 0.2
-"""How far up the upslope a run must walk to count as crossing the V [m]."""
+    """Whether a slope_down_up run crossed the V: no fall, and it walked up the upslope."""
+    return not r['fell'] and climbed(up)
 
 
 def _f(value, digits=3) -> str:

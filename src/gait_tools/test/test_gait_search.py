@@ -21,8 +21,9 @@ from gait_tools import gait_eval, gait_search
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, history_path, preset_text,
                                                 rounded)
 from gait_tools.gait_search.scenarios import SCENARIOS, random_world
-from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, rollout_score,
-                                            slope_rhythm_term, trial_score)
+from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, SLOPE_SPEED_WEIGHT,
+                                            rollout_score, slope_rhythm_term, slope_speed_term,
+                                            trial_score)
 from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, apply_overrides,
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
                                           nominal_preset, preset_overrides, search_base,
@@ -90,6 +91,28 @@ def test_the_v_scores_a_cpg_slower_on_the_upslope_thesis_fig_5_18():
     assert slope_rhythm_term(_v_result(2.0, 0.0)) == 0.0
     assert rollout_score(_v_result(2.0, 1.5, fell=True), 10.0) < 0.0 < faster
     assert slope_rhythm_term(_result(False, 1.0, 10.0, cv=0.02)) == 0.0
+
+
+def _v_speeds(down_mps, up_mps, up_s=20.0):
+    result = _result(False, 1.0, 10.0, cv=0.02)
+    result['segments'] = [{'name': 'down', 'mean_speed_mps': down_mps, 'duration_s': 15.0},
+                          {'name': 'up', 'mean_speed_mps': up_mps, 'duration_s': up_s}]
+    return result
+
+
+def test_the_v_scores_a_climb_slower_than_the_descent_thesis_fig_5_17():
+    level = rollout_score(_result(False, 1.0, 10.0, cv=0.02), 10.0)
+    assert rollout_score(_v_speeds(0.10, 0.08), 10.0) == pytest.approx(level + SLOPE_SPEED_WEIGHT)
+    assert slope_speed_term(_v_speeds(0.10, 0.10)) == pytest.approx(SLOPE_SPEED_WEIGHT / 2)
+    assert slope_speed_term(_v_speeds(0.10, 0.09)) == pytest.approx(0.75 * SLOPE_SPEED_WEIGHT)
+    assert slope_speed_term(_v_speeds(0.10, 0.13)) == 0.0
+    # stalling at the foot of the upslope is the slowest climb of all and earns nothing: a
+    # walking speed (0.025 m/s) for 0.2 m at least
+    assert slope_speed_term(_v_speeds(0.10, 0.02)) == 0.0
+    assert slope_speed_term(_v_speeds(0.10, 0.03, up_s=5.0)) == 0.0
+    assert slope_speed_term(_v_speeds(0.10, 0.03, up_s=8.0)) == pytest.approx(SLOPE_SPEED_WEIGHT)
+    assert slope_speed_term(_v_speeds(0.10, None)) == 0.0
+    assert slope_speed_term(_result(False, 1.0, 10.0, cv=0.02)) == 0.0
 
 
 def test_trial_score_weighs_the_worst_quarter_as_much_as_the_mean():

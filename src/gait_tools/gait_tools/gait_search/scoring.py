@@ -1,5 +1,6 @@
-"""How gait_search scores a point: each rollout (rollout_score, with the thesis' Fig. 5.18
-term on the V), the trial over its rollouts (trial_score), and running them (evaluate_preset)."""
+"""How gait_search scores a point: each rollout (rollout_score, with the thesis' Fig. 5.17 and
+5.18 terms on the V), the trial over its rollouts (trial_score), and running them
+(evaluate_preset)."""
 from __future__ import annotations
 
 import math
@@ -45,7 +46,7 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     Walking: 2 p + 0.5 min(max(v - v_t, 0) / v_b, 1) + 2 p (1 - min(stride_cv / STEADY_CV, 1)),
              p = clip(v / v_t, 0, 1); steadiness counts only as far as the robot walks (p),
              so stepping in place earns nothing. Speed and steadiness weigh the same
-             (SPEED_WEIGHT, STEADY_WEIGHT); on a V, + slope_rhythm_term.    in [0, 6.5]
+             (SPEED_WEIGHT, STEADY_WEIGHT); on a V, + the V's terms.        in [0, 8.5]
     Fall at t: FALL_SCORE + t / T + 0.5 clip(d / (v_t T), 0, 1)          in [-2, -0.5]
     No walk: scored as a fall at T (about -1): no fall but a mean speed below GATE_SPEED_MPS
     (standing still is a failure of a walking controller, or a search under hard timing
@@ -68,7 +69,31 @@ def rollout_score(result: Mapping[str, Any], duration_s: float) -> float:
     score = SPEED_WEIGHT * progress
     score += 0.5 * min(max(speed - TARGET_SPEED_MPS, 0.0) / BONUS_SPEED_MPS, 1.0)
     score += STEADY_WEIGHT * progress * (1.0 - min(cv / STEADY_CV, 1.0))
-    return score + slope_rhythm_term(result)
+    return score + slope_rhythm_term(result) + slope_speed_term(result)
+
+
+CLIMB_M = 0.2
+"""How far up the upslope a run must walk to count as crossing the V [m]."""
+
+
+def climbed(up: Mapping[str, Any]) -> bool:
+    """Whether a V run's upslope segment (metrics' segments) walked up it: at least CLIMB_M at a
+    walking speed (GATE_SPEED_MPS), not only stepped in place at its foot."""
+    speed, duration = up.get('mean_speed_mps') or 0.0, up.get('duration_s') or 0.0
+    return speed >= GATE_SPEED_MPS and speed * duration >= CLIMB_M
+
+
+def _v_segments(result: Mapping[str, Any]) -> tuple[Mapping[str, Any], Mapping[str, Any]]:
+    segments = {s['name']: s for s in result.get('segments') or []}
+    return segments.get('down', {}), segments.get('up', {})
+
+
+def _shift_term(weight: float, down: float, up: float, saturation: float) -> float:
+    """weight (1 + clip((down - up) / (saturation down), -1, 1)) / 2: the whole weight for an
+    upslope value `saturation` (relative) below the downslope's, half for the same, none for
+    one as much above."""
+    shift = min(max((down - up) / (saturation * down), -1.0), 1.0)
+    return weight * 0.5 * (1.0 + shift)
 
 
 SLOPE_RHYTHM_WEIGHT = 2.0
@@ -80,21 +105,36 @@ SLOPE_RHYTHM_SHIFT = 0.05
 
 def slope_rhythm_term(result: Mapping[str, Any]) -> float:
     """Thesis Fig. 5.18 as a score: on a slope_down_up terrain (a result with segments) the
-    CPG slows on the upslope. SLOPE_RHYTHM_WEIGHT (1 + clip((f_down - f_up) / (s f_down), -1,
-    1)) / 2, s = SLOPE_RHYTHM_SHIFT: a 5 % slowdown earns the whole weight, a 5 % speed-up
-    nothing, the same rhythm on both slopes half the weight. A run that measures no upslope
-    rhythm (it stops short of the upslope or stands on it) earns nothing: stopping before the
-    V must not pay. 0 on terrains without segments. Never negative, so a walk still scores
-    above any fall.
+    CPG slows on the upslope. _shift_term of the segments' CPG frequencies, saturating at
+    SLOPE_RHYTHM_SHIFT: a 5 % slowdown earns the whole weight, a 5 % speed-up nothing, the same
+    rhythm on both slopes half the weight. A run that measures no upslope rhythm (it stops
+    short of the upslope or stands on it) earns nothing: stopping before the V must not pay.
+    0 on terrains without segments. Never negative, so a walk still scores above any fall.
     """
-    if not result.get('segments'):
-        return 0.0
-    frequency = {s['name']: s['cpg_frequency_hz'] for s in result['segments']}
-    down, up = frequency.get('down'), frequency.get('up')
+    down, up = (s.get('cpg_frequency_hz') for s in _v_segments(result))
     if not down or not up:
         return 0.0
-    shift = min(max((down - up) / (SLOPE_RHYTHM_SHIFT * down), -1.0), 1.0)
-    return SLOPE_RHYTHM_WEIGHT * 0.5 * (1.0 + shift)
+    return _shift_term(SLOPE_RHYTHM_WEIGHT, down, up, SLOPE_RHYTHM_SHIFT)
+
+
+SLOPE_SPEED_WEIGHT = 2.0
+"""Range of slope_speed_term: as slope_rhythm_term's (the other half of the thesis' V)."""
+SLOPE_SPEED_SHIFT = 0.2
+"""The relative slowdown (v_down - v_up) / v_down at which slope_speed_term saturates."""
+
+
+def slope_speed_term(result: Mapping[str, Any]) -> float:
+    """Thesis Fig. 5.17 as a score: on a slope_down_up terrain the robot walks slower up the
+    slope than down it. _shift_term of the segments' speeds along the slope, saturating at
+    SLOPE_SPEED_SHIFT (20 % slower up earns the whole weight). Only a run that climbed
+    (climbed) earns any: stalling or standing on the upslope, the slowest climb of all, must
+    not pay. 0 on terrains without segments; never negative.
+    """
+    down, up = _v_segments(result)
+    if not climbed(up) or not down.get('mean_speed_mps'):
+        return 0.0
+    return _shift_term(SLOPE_SPEED_WEIGHT, down['mean_speed_mps'], up['mean_speed_mps'],
+                       SLOPE_SPEED_SHIFT)
 
 
 TRACKING_TOLERANCE = 0.2

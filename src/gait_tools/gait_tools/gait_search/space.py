@@ -17,7 +17,7 @@ from cpg_generator.speed import (MAX_TABLE_SPEED_MPS, STAND_COLUMNS, TABLE_COLUM
 from cpg_generator.rhythm import extensor_flexor_bounds, matsuoka_for_rhythm, rhythm_of
 
 
-SEARCH_SPACE_VERSION = 13
+SEARCH_SPACE_VERSION = 14
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
@@ -26,7 +26,8 @@ natural frequency and damping ratio it gives the joint's inertia (pd_gains). v11
 weighs as much as speed, and moving without counted steps is no walk (rollout_score). v12: on
 the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
 faster one or one that never reaches the upslope does not (slope_rhythm_term). v13: the
-low-pass on the fed-back joint velocities searched (feedback_velocity_time_constant)."""
+low-pass on the fed-back joint velocities searched (feedback_velocity_time_constant). v14: on
+the V, a climb slower than the descent scores too (thesis Fig. 5.17, slope_speed_term)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
