@@ -21,6 +21,7 @@ setup(
     entry_points={
         'console_scripts': [
             'biped_sim_node = biped_sim.biped_sim_node:main',
+            'urdf = biped_sim.urdf:main',
         ],
     },
 )
