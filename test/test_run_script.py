@@ -21,3 +21,10 @@ def test_an_unknown_package_is_named_with_the_packages_that_have_executables():
 def test_an_unknown_executable_is_named_with_the_packages_executables():
     assert_one_line(run('gait_tools', 'nope'), 2, "package 'gait_tools' has no executable "
                     "'nope'", 'gait_eval', 'gait_report')
+
+
+def test_biped_sim_urdf_prints_the_robot_for_robot_state_publisher():
+    proc = run('biped_sim', 'urdf')
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith('<?xml') and '<robot name="biped">' in proc.stdout
+    assert proc.stdout.count('type="revolute"') == 10
