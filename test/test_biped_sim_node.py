@@ -209,3 +209,35 @@ def test_realtime_mode_reports_the_command_latency(spawn, ros_node):
     # Up to 1000 in the second; the listener shares the cores with the rest of the suite (on
     # 2 cores with another graph test beside it, it answered 77), so only a floor is asked.
     assert count >= 20
+
+
+def test_a_late_subscriber_gets_the_robot_description_and_the_fixed_frames(spawn, ros_node):
+    """/robot_description and /tf_static are sent once at start, transient_local: a viewer
+    that subscribes after the node has been stepping still gets them (as from
+    robot_state_publisher); /tf comes with every state, stamped like /joint_states."""
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+    from std_msgs.msg import String
+    from tf2_msgs.msg import TFMessage
+
+    spawn(NODE)
+    rec = Recorder(ros_node)
+    tf = []
+    ros_node.create_subscription(TFMessage, '/tf', tf.append, QoSProfile(depth=100))
+    assert spin_until(ros_node, lambda: rec.count() >= 1 and tf), 'no first state'
+    for k in range(1, 6):
+        rec.commands.publish(Float64MultiArray(data=[0.0] * len(JOINT_NAMES)))
+        assert spin_until(ros_node, lambda: rec.count() >= k + 1)
+    assert spin_until(ros_node, lambda: len(tf) >= 6)
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    description, static = [], []
+    ros_node.create_subscription(String, '/robot_description', description.append, latched)
+    ros_node.create_subscription(TFMessage, '/tf_static', static.append, latched)
+    assert spin_until(ros_node, lambda: description and static), 'nothing for a late reader'
+    assert '<robot name="biped">' in description[0].data
+    assert {t.child_frame_id for t in static[0].transforms} == {'l_foot', 'r_foot', 'imu'}
+    assert [stamp(m) for m in rec.received['joints']][:6] == [
+        stamp(m.transforms[0]) for m in tf][:6]
+    children = {t.child_frame_id for t in tf[-1].transforms}
+    assert 'trunk' in children and len(children) == 1 + len(JOINT_NAMES)
+    assert tf[-1].transforms[0].header.frame_id == 'world'

@@ -3,9 +3,10 @@
 - the recorded joint trajectory equals the in-process harness's (graph == harness), also with
   the three loop nodes composed in one process (--composed);
 - two sync runs are identical;
-- the bag holds exactly one message per tick on every topic; the report's summary agrees
-  with gait_eval's; it opens with the `mcap` library and mcap-ros2-support (not rosbags,
-  which wrote it), as Foxglove and other MCAP tools read it;
+- the bag holds exactly one message per tick on every topic (one of /robot_description and
+  /tf_static); the report's summary agrees with gait_eval's; it opens with the `mcap` library
+  and mcap-ros2-support (not rosbags, which wrote it), as Foxglove and other MCAP tools read
+  it; its URDF, read with ROS's URDF parser, and its joint angles give its /tf;
 - SIGINT mid-run leaves a finalised bag and none of the walk's processes;
 - each node starts alone through scripts/run and appears on the graph.
 """
@@ -22,7 +23,8 @@ from ros_helpers import (NODE_EXECUTABLES, descendants, left_running, processes_
                          spin_until, watch_descendants)
 
 from biped_sim.terrain import TerrainSpec
-from gait_tools.bag import GRAPH_TOPICS, OPTIONAL_TOPICS, bag_summary, read_messages
+from gait_tools.bag import (GRAPH_TOPICS, LATCHED_TOPICS, OPTIONAL_TOPICS, bag_summary,
+                            read_messages)
 from gait_tools.gait_eval import DEFAULT_PRESET
 from gait_tools.gait_report import FIGURES
 from gait_tools.harness import ClosedLoop, load_preset, with_speed
@@ -115,8 +117,10 @@ def message_stamps(bag):
     """{topic: stamps [ns] in bag order}; the commands (no header) by receive time."""
     stamps = {}
     for topic, received_ns, msg in read_messages(bag):
-        if topic == '/effort_controller/commands':
+        if topic in ('/effort_controller/commands', '/robot_description'):
             stamp = None
+        elif topic in ('/tf', '/tf_static'):
+            stamp = msg.transforms[0].header.stamp
         else:
             stamp = msg.clock if topic == '/clock' else msg.header.stamp
         stamps.setdefault(topic, []).append(
@@ -127,11 +131,12 @@ def message_stamps(bag):
 def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run):
     """Exactly one message per tick on every topic, TICKS each, and why:
 
-    - the simulator's seven topics (/left_foot/wrench, /right_foot/wrench, /imu,
-      /joint_states, /clock, /ground_truth/odom, /gait/status): one of each per state it
+    - the simulator's eight topics (/left_foot/wrench, /right_foot/wrench, /imu,
+      /joint_states, /clock, /ground_truth/odom, /gait/status, /tf): one of each per state it
       publishes, stamped with the state's time (/clock carries it as its clock), from t = 0
-      to t = 10 s. It sends a state again only when no command came for sync_timeout (1 s
-      of wall time), a stall that makes this fail by design;
+      to t = 10 s; /robot_description and /tf_static once, at start. It sends a state again
+      only when no command came for sync_timeout (1 s of wall time), a stall that makes this
+      fail by design;
     - /cpg/joint_targets and /cpg/state: cpg_node answers each joint state once (with both
       wrenches of its stamp), the first (t = 0, dt = 0, not integrated) included;
     - /effort_controller/commands: the controller answers each tick once when all five of
@@ -148,7 +153,9 @@ def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run
     log = (out / 'logs' / 'biped_sim_node.log').read_text(errors='replace')
     stalls = [line for line in log.splitlines() if 'no command for' in line]
     assert summary['topics']['/cmd_vel']['count'] == 0   # nobody sent a live command
-    for topic in set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS):
+    for topic in LATCHED_TOPICS:
+        assert summary['topics'][topic]['count'] == 1, topic
+    for topic in set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS) - set(LATCHED_TOPICS):
         assert summary['topics'][topic]['count'] == TICKS, \
             (topic, summary['topics'][topic]['count'], stalls[:3])
         if topic != '/effort_controller/commands':
@@ -196,6 +203,93 @@ def test_the_bag_opens_with_the_mcap_library_every_message_decodes(graph_run):
                 for entry in info['rosbag2_bagfile_information']['topics_with_message_count']}
     assert counts == {topic: n for topic, n in expected.items() if n}
     assert set(counts) == set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS)
+
+
+def _matrix(xyz, rpy=None, quat_xyzw=None):
+    """4 x 4 homogeneous transform from a translation and URDF roll-pitch-yaw or a quaternion."""
+    m = np.eye(4)
+    if rpy is not None:
+        (cr, cp, cy), (sr, sp, sy) = np.cos(rpy), np.sin(rpy)
+        m[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]]
+    else:
+        x, y, z, w = quat_xyzw
+        m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    m[:3, 3] = xyz
+    return m
+
+
+def _axis_turn(axis, angle):
+    """Rodrigues: the rotation by `angle` about the unit `axis`, as a 4 x 4 transform."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+    return m
+
+
+def test_the_bags_urdf_and_joint_angles_give_its_tf(graph_run):
+    """The robot as a viewer draws it from the bag: /robot_description read with ROS's own
+    URDF parser (urdf_parser_py), its forward kinematics from the bag's /joint_states and
+    world -> trunk equal to /tf composed with /tf_static, for every link, to 1e-5 m at stamps
+    across the run; the URDF's masses and joint limits are Table 5.1's and the MJCF's."""
+    from urdf_parser_py.urdf import URDF
+
+    out, _ = graph_run
+    messages = {}
+    for topic, _, msg in read_messages(out / 'bag', ['/robot_description', '/tf', '/tf_static',
+                                                     '/joint_states']):
+        messages.setdefault(topic, []).append(msg)
+    robot = URDF.from_xml_string(messages['/robot_description'][0].data)
+    links = {link.name for link in robot.links}
+    moving = [j for j in robot.joints if j.type != 'fixed']
+    assert {j.name for j in moving} == set(messages['/joint_states'][0].name)
+    masses = {link.name: link.inertial.mass for link in robot.links if link.inertial}
+    assert masses == {'trunk': 1.0, 'l_thigh': 0.4, 'l_shank': 0.4, 'l_foot': 0.1,
+                      'r_thigh': 0.4, 'r_shank': 0.4, 'r_foot': 0.1}     # Table 5.1
+    limits = {j.name: (j.limit.lower, j.limit.upper) for j in moving}
+    assert limits['l_knee'] == (0.0, 0.8727) and limits['r_hip_pitch'] == (-0.5236, 0.5236)
+
+    static = {t.child_frame_id: (t.header.frame_id, t.transform)
+              for t in messages['/tf_static'][0].transforms}
+    angles_at = {js.header.stamp.sec * 10**9 + js.header.stamp.nanosec: dict(zip(js.name,
+                                                                             js.position))
+                 for js in messages['/joint_states']}
+    tfs = messages['/tf']
+    checked = 0
+    for tf in tfs[::len(tfs) // 20]:
+        stamp = tf.transforms[0].header.stamp
+        angles = angles_at[stamp.sec * 10**9 + stamp.nanosec]
+        # the frames from the bag's /tf and /tf_static
+        edges = {t.child_frame_id: (t.header.frame_id, t.transform) for t in tf.transforms}
+        edges.update(static)
+        assert set(edges) == links    # every link has a frame, the root's parent is world
+
+        def from_bag(frame):
+            parent, tr = edges[frame]
+            m = _matrix([tr.translation.x, tr.translation.y, tr.translation.z],
+                        quat_xyzw=[tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w])
+            return m if parent == 'world' else from_bag(parent) @ m
+
+        # the same frames from the URDF and the joint angles
+        world_trunk = from_bag(robot.get_root())
+        joint_of = {j.child: j for j in robot.joints}
+
+        def from_urdf(frame):
+            if frame == robot.get_root():
+                return world_trunk
+            j = joint_of[frame]
+            m = _matrix(j.origin.xyz, rpy=j.origin.rpy)
+            if j.type != 'fixed':
+                m = m @ _axis_turn(np.asarray(j.axis, float), angles[j.name])
+            return from_urdf(j.parent) @ m
+
+        for link in links:
+            assert np.abs(from_urdf(link) - from_bag(link)).max() < 1e-5, (link, stamp)
+        checked += 1
+    assert checked >= 20
 
 
 def test_two_sync_runs_are_identical(graph_run, tmp_path, ros_env):

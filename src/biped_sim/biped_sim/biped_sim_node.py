@@ -3,7 +3,7 @@
 A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
 of tick t, all stamped t (sim time), in this order: /left_foot/wrench, /right_foot/wrench,
 /imu, /joint_states (the loop's inputs, the joint state last of them), then /clock,
-/ground_truth/odom and /gait/status (nothing in the loop waits for those). It applies
+/ground_truth/odom, /gait/status and /tf (nothing in the loop waits for those). It applies
 the torques of /effort_controller/commands (Float64MultiArray in the order of the `joints`
 parameter).
 
@@ -46,6 +46,13 @@ Push: ~/push (geometry_msgs/Wrench, world frame, at the trunk's centre of mass) 
 for `push_duration` seconds from the next step (impulse = force * push_duration).
 A physics blow-up (non-finite state) is logged as an error and the robot is reset; no
 non-finite value is ever published.
+
+The robot for viewers (Foxglove, RViz) and robot_state_publisher: /robot_description
+(std_msgs/String, the URDF of biped_sim.urdf, generated from the MJCF it simulates) and
+/tf_static (the fixed frames: each foot's sole centre below its ankle axes, the IMU), both
+reliable and transient_local, published once at start so a late subscriber gets them; /tf
+(world -> trunk from the simulated pose, then each joint's child link from its angle) with the
+stamp of the tick's /joint_states.
 """
 from __future__ import annotations
 
@@ -54,13 +61,14 @@ import sys
 import time
 
 import numpy as np
-from geometry_msgs.msg import Wrench, WrenchStamped
+from geometry_msgs.msg import TransformStamped, Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import SetBool, Trigger
+from tf2_msgs.msg import TFMessage
 
 from biped_sim.command_link import CommandLink
 from biped_sim.gait_monitor import GaitMonitor
@@ -71,9 +79,10 @@ from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
 from biped_sim.model import JOINT_NAMES
 from biped_sim.pacing import RealtimePacer
 from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
+from biped_sim.urdf import WORLD_FRAME, JointFrames, kinematic_tree, urdf_text
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
-from node_support.qos import create_publisher, input_qos
+from node_support.qos import create_latched_publisher, create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.spec import ParameterSpec
 from node_support.readiness import (PublisherHandshake, parse_topic_counts,
@@ -213,16 +222,21 @@ class BipedSimNode(Node):
         self.pub_odom = create_publisher(self, Odometry, '/ground_truth/odom')
         self.pub_status = create_publisher(self, GaitStatus, '/gait/status')
         self.pub_clock = create_publisher(self, Clock, '/clock')
+        self.pub_tf = create_publisher(self, TFMessage, '/tf')
+        self.pub_description = create_latched_publisher(self, String, '/robot_description')
+        self.pub_tf_static = create_latched_publisher(self, TFMessage, '/tf_static')
         self.sub_commands = self.create_subscription(
             Float64MultiArray, '/effort_controller/commands', self._on_command, qos)
         self.create_subscription(Wrench, '~/push', self._on_push, qos)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         self._make_messages()
+        self._publish_robot()
         self.monitor.reset(self.sim.trunk_position[0], 0)
         own_publishers = {p.topic_name: p for p in (
             self.pub_joints, self.pub_imu, self.pub_left, self.pub_right, self.pub_odom,
-            self.pub_status, self.pub_clock)}
+            self.pub_status, self.pub_clock, self.pub_tf, self.pub_description,
+            self.pub_tf_static)}
         self._wait_own = [(own_publishers[t], n) for t, n in self._wait_for
                           if t in own_publishers]
         self._wait_graph = [(t, n) for t, n in self._wait_for if t not in own_publishers]
@@ -258,6 +272,32 @@ class BipedSimNode(Node):
         self.msg_status = GaitStatus()
         self.msg_status.header.frame_id = 'world'
         self.msg_clock = Clock()
+        self._tree = kinematic_tree()
+        self._joint_frames = JointFrames(self._tree, JOINT_NAMES)
+        frames = [(WORLD_FRAME, self._tree.root), *zip(self._joint_frames.parents,
+                                                      self._joint_frames.children)]
+        self.msg_tf = TFMessage(transforms=[
+            TransformStamped(child_frame_id=child) for _, child in frames])
+        for transform, (parent, _) in zip(self.msg_tf.transforms, frames):
+            transform.header.frame_id = parent
+        # the joints' translations do not move: set once
+        for transform, xyz in zip(self.msg_tf.transforms[1:], self._joint_frames.translations):
+            t = transform.transform.translation
+            t.x, t.y, t.z = xyz.tolist()
+
+    def _publish_robot(self) -> None:
+        """/robot_description and /tf_static, once (transient_local: late readers get them)."""
+        self.pub_description.publish(String(data=urdf_text(self._tree)))
+        static = TFMessage()
+        for joint in self._tree.fixed:
+            transform = TransformStamped(child_frame_id=joint.child)
+            transform.header.frame_id = joint.parent
+            _stamp(transform.header.stamp, self.now_ns)
+            t, r = transform.transform.translation, transform.transform.rotation
+            t.x, t.y, t.z = joint.xyz
+            r.w, r.x, r.y, r.z = joint.quat
+            static.transforms.append(transform)
+        self.pub_tf_static.publish(static)
 
     @property
     def now_ns(self) -> int:
@@ -323,6 +363,20 @@ class BipedSimNode(Node):
         status.fallen = monitor.fallen
         status.fall_reason = monitor.fall_reason
         self.pub_status.publish(status)
+
+        transforms = self.msg_tf.transforms
+        for transform in transforms:
+            _stamp(transform.header.stamp, t)
+        trunk = transforms[0].transform
+        trunk.translation.x, trunk.translation.y, trunk.translation.z = (
+            sim.trunk_position.tolist())
+        r = trunk.rotation
+        r.x, r.y, r.z, r.w = sim.trunk_orientation.tolist()
+        for transform, (w, x, y, z) in zip(transforms[1:], self._joint_frames.rotations(
+                sim.joint_positions).tolist()):
+            r = transform.transform.rotation
+            r.w, r.x, r.y, r.z = w, x, y, z
+        self.pub_tf.publish(self.msg_tf)
 
     # ------------------------------------------------------------------ stepping
     def _update_monitor(self) -> None:

@@ -277,18 +277,43 @@ def urdf_text(tree: KinematicTree | None = None) -> str:
 
 
 # ------------------------------------------------------------------------------ transforms
-def joint_transforms(tree: KinematicTree, positions: dict[str, float]
-                     ) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
-    """(parent, child, translation, quaternion w x y z) of each moving joint of `tree` at the
-    joint angles `positions` [rad], as robot_state_publisher computes them from the URDF."""
-    out = []
-    for joint in tree.moving:
-        half = 0.5 * positions[joint.name]
-        turn = np.array([math.cos(half), *(math.sin(half) * np.asarray(joint.axis))])
-        quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, np.asarray(joint.quat, dtype=float), turn)
-        out.append((joint.parent, joint.child, np.asarray(joint.xyz), quat))
-    return out
+def _quat_products(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise Hamilton products a b of (n, 4) w x y z quaternions."""
+    aw, ax, ay, az = a.T
+    bw, bx, by, bz = b.T
+    return np.stack((aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw), axis=1)
+
+
+class JointFrames:
+    """The moving joints' transforms, parent to child, at a vector of joint angles: what
+    robot_state_publisher computes from the URDF and /joint_states, for biped_sim_node's /tf.
+
+    Args:
+        tree: the KinematicTree.
+        joint_names: the order of the angle vectors given to `rotations` (a joint_states
+            order); every moving joint of the tree must be in it.
+    """
+
+    def __init__(self, tree: KinematicTree, joint_names) -> None:
+        moving = tree.moving
+        names = list(joint_names)
+        self.parents = tuple(j.parent for j in moving)
+        self.children = tuple(j.child for j in moving)
+        self.translations = np.array([j.xyz for j in moving])
+        self._origins = np.array([j.quat for j in moving])
+        self._axes = np.array([j.axis for j in moving])
+        self._index = np.array([names.index(j.name) for j in moving])
+
+    def rotations(self, angles) -> np.ndarray:
+        """(n, 4) w x y z: each moving joint's child frame in its parent's frame at `angles`
+        [rad] (the translations do not move: revolute joints)."""
+        half = 0.5 * np.asarray(angles, dtype=float)[self._index]
+        turns = np.concatenate((np.cos(half)[:, None], np.sin(half)[:, None] * self._axes),
+                               axis=1)
+        return _quat_products(self._origins, turns)
 
 
 def main(argv=None) -> int:

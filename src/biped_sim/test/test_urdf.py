@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from biped_sim.model import JOINT_NAMES
-from biped_sim.urdf import kinematic_tree, joint_transforms, main, robot_model, urdf_text
+from biped_sim.urdf import JointFrames, kinematic_tree, main, robot_model, urdf_text
 
 
 def _compose(a, b):
@@ -32,15 +32,15 @@ def test_the_frame_tree_puts_every_body_where_mujoco_does(seed):
     data.qpos[:3] = rng.uniform(-1, 1, 3)
     data.qpos[3:7] = rng.normal(size=4)
     data.qpos[3:7] /= np.linalg.norm(data.qpos[3:7])
-    angles = {}
-    for name in JOINT_NAMES:
-        j = model.joint(name)
-        angles[name] = rng.uniform(*j.range)
-        data.qpos[j.qposadr[0]] = angles[name]
+    angles = np.array([rng.uniform(*model.joint(name).range) for name in JOINT_NAMES])
+    for name, angle in zip(JOINT_NAMES, angles):
+        data.qpos[model.joint(name).qposadr[0]] = angle
     mujoco.mj_kinematics(model, data)
     tree = kinematic_tree(model)
+    joints = JointFrames(tree, JOINT_NAMES[::-1])    # any joint order: here reversed
     frames = {tree.root: (data.body('trunk').xpos.copy(), data.body('trunk').xquat.copy())}
-    for parent, child, xyz, quat in joint_transforms(tree, angles):
+    for parent, child, xyz, quat in zip(joints.parents, joints.children, joints.translations,
+                                        joints.rotations(angles[::-1])):
         frames[child] = _compose(frames[parent], (xyz, quat))
     for joint in tree.fixed:
         frames[joint.child] = _compose(frames[joint.parent], (joint.xyz, joint.quat))

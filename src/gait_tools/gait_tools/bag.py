@@ -22,6 +22,8 @@ from pathlib import Path
 from mcap.exceptions import EndOfFile
 from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
+from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
+                                QosTime)
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
@@ -39,11 +41,21 @@ GRAPH_TOPICS: dict[str, str] = {
     '/gait/status': 'cpg_msgs/msg/GaitStatus',
     '/clock': 'rosgraph_msgs/msg/Clock',
     '/cmd_vel': 'geometry_msgs/msg/Twist',
+    '/tf': 'tf2_msgs/msg/TFMessage',
+    '/tf_static': 'tf2_msgs/msg/TFMessage',
+    '/robot_description': 'std_msgs/msg/String',
 }
 
 #: Graph topics that carry messages only when a user sends some (live speed commands): recorded,
 #: but the recorder's readiness does not wait for a publisher of them.
 OPTIONAL_TOPICS = ('/cmd_vel',)
+
+#: Graph topics published once at start and kept for late readers (transient_local): the
+#: recorder subscribes to them so, and the bag offers them so to `ros2 bag play`.
+LATCHED_TOPICS = ('/robot_description', '/tf_static')
+_FOREVER = QosTime(9223372036, 854775807)
+LATCHED_QOS = Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL,
+                  _FOREVER, _FOREVER, QosLiveliness.AUTOMATIC, _FOREVER, False)
 
 CPG_MSGS = ('CpgState', 'GaitStatus')
 
@@ -96,9 +108,11 @@ class BagWriter:
             raise ValueError(f'unknown message types {unknown}')
         self._writer = Writer(self.path, version=9, storage_plugin=plugins[storage])
         self._writer.open()
-        self._connections = {topic: self._writer.add_connection(topic, msgtype,
-                                                                typestore=self.typestore)
-                             for topic, msgtype in topics.items()}
+        self._connections = {
+            topic: self._writer.add_connection(
+                topic, msgtype, typestore=self.typestore,
+                offered_qos_profiles=[LATCHED_QOS] if topic in LATCHED_TOPICS else ())
+            for topic, msgtype in topics.items()}
         self.counts = dict.fromkeys(topics, 0)
         self._closed = False
 

@@ -26,7 +26,9 @@ transient local, one message). A simulator started with `/recorder_node/ready:0`
 `wait_for_topics` (as scripts/walk does) does not step before that, so the bag holds the first
 tick of every topic. A topic that never gets a publisher keeps the recorder from being ready
 (it records all the same), except /cmd_vel (gait_tools.bag.OPTIONAL_TOPICS), which has one only
-while a user sends live speed commands.
+while a user sends live speed commands. /robot_description and /tf_static (gait_tools.bag.
+LATCHED_TOPICS), sent once at start, are subscribed transient_local: the recorder gets them
+however late it comes, and the bag offers them so to `ros2 bag play`.
 """
 from __future__ import annotations
 
@@ -36,7 +38,7 @@ import sys
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from gait_tools.bag import GRAPH_TOPICS, OPTIONAL_TOPICS, BagWriter
+from gait_tools.bag import GRAPH_TOPICS, LATCHED_TOPICS, OPTIONAL_TOPICS, BagWriter
 from node_support import parameters as spec_params
 from node_support.executor import run_node
 from node_support.parameters import ParameterError
@@ -82,9 +84,13 @@ class RecorderNode(Node):
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
+        # a message sent once at start, before the recorder came, is kept for it
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self._subs = [
-            self.create_subscription(message_class(msgtype), topic, self._callback(topic), qos,
-                                     raw=True)
+            self.create_subscription(message_class(msgtype), topic, self._callback(topic),
+                                     latched if topic in LATCHED_TOPICS else qos, raw=True)
             for topic, msgtype in selected.items()
         ]
         self.get_logger().info(f'recording {len(selected)} topics to {output} ({storage})')

@@ -18,7 +18,7 @@ the simulator's 20.
 from __future__ import annotations
 
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 PUBLISHER_DEPTH = 10000
 SYNC_INPUT_DEPTH = 100
@@ -30,6 +30,19 @@ def create_publisher(node, msg_type, topic: str):
     QoS event handlers (see above)."""
     return node.create_publisher(
         msg_type, topic, QoSProfile(depth=PUBLISHER_DEPTH, reliability=ReliabilityPolicy.RELIABLE),
+        event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
+
+
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Published once, kept for readers that come later (/robot_description, /tf_static): what
+robot_state_publisher offers and viewers ask for."""
+
+
+def create_latched_publisher(node, msg_type, topic: str):
+    """A publisher of a message sent once at start (LATCHED_QOS), no QoS event handlers."""
+    return node.create_publisher(
+        msg_type, topic, LATCHED_QOS,
         event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
 
 
