@@ -9,7 +9,8 @@ import pytest
 
 from biped_sim.terrain import TerrainSpec
 from gait_tools.harness import ClosedLoop, load_preset
-from gait_tools.video import (VIDEO_FPS, VIDEO_HEIGHT, VIDEO_WIDTH, Trajectory, frame_rows,
+from gait_tools.video import (CAMERA_AZIMUTH_DEG, CAMERA_DISTANCE_M, CAMERA_LOOKAT_HEIGHT_M,
+                              VIDEO_FPS, VIDEO_HEIGHT, VIDEO_WIDTH, Trajectory, frame_rows,
                               write_video)
 
 
@@ -19,6 +20,27 @@ def test_each_frame_shows_the_sample_nearest_its_time():
     assert rows.tolist() == [0, 2, 3]       # 0.04 is nearer 0.03 than 0.05; 0.08 nearer 0.05
     assert frame_rows(np.array([2.0]), fps=25).tolist() == [0]
     assert len(frame_rows(np.arange(0.0, 10.0 + 1e-9, 0.001))) == 10 * 25 + 1
+
+
+def test_the_camera_sees_the_robot_from_the_side_at_a_third_of_the_frame_or_more():
+    """Side view (the camera's azimuth perpendicular to the walk along x), and the standing
+    robot, sole to trunk top, at least a third of the frame's height and all of it in view."""
+    import mujoco
+
+    from biped_sim.model import scene_path
+    model = mujoco.MjModel.from_xml_path(str(scene_path()))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key('home').id)
+    mujoco.mj_forward(model, data)
+    trunk = model.geom(next(g for g in range(model.ngeom) if model.geom_bodyid[g] ==
+                            model.body('trunk').id))
+    top = data.body('trunk').xpos[2] + trunk.size[2]
+    visible = 2.0 * CAMERA_DISTANCE_M * np.tan(np.radians(model.vis.global_.fovy) / 2.0)
+    assert CAMERA_AZIMUTH_DEG % 180.0 == 90.0
+    assert top / visible >= 1.0 / 3.0
+    # the look-at point is within the robot, and its feet and top stay inside the frame
+    assert 0.0 < CAMERA_LOOKAT_HEIGHT_M < top
+    assert CAMERA_LOOKAT_HEIGHT_M + visible / 2.0 > top and CAMERA_LOOKAT_HEIGHT_M < visible / 2.0
 
 
 def test_a_trajectory_refuses_times_that_go_back():
