@@ -15,4 +15,9 @@ setup(
     description='Shared by the nodes: parameters from core spec tables, stamp pairing.',
     license='Apache-2.0',
     tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'shm_clean = node_support.shm_clean:main',
+        ],
+    },
 )
