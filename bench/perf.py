@@ -21,6 +21,10 @@ Prints one table:
  6. the ratio graph / in-process, and graph RTF (no recorder) for control periods of 0.5, 1,
     2 and 5 ms.
 
+Every graph real-time factor is also given as a share of the in-process one measured in the same
+run (with --graph-only: in the same round), next to the raw mj_step rate: the host's speed
+varies by a factor of two here from hour to hour, and the shares compare across it.
+
 Latencies come from the recorder's receive times (one clock, one process): sim -> cpg is
 /joint_states(t) to /cpg/joint_targets(t), cpg -> controller is that to the command answering
 t, controller -> sim is the command to /joint_states(t + period). They include each node's
@@ -250,9 +254,13 @@ def graph_ab(args) -> int:
     kinds = args.executors
     print(f"sync graph at 1 ms, {'with' if args.bag else 'without'} the recorder",
           file=sys.stderr)
-    print('| round | executor | load (1 min) before | RTF | ticks/s | CPU per tick of each '
-          'process [ms] | all [ms] |\n|---|---|---|---|---|---|---|')
+    print('| round | executor | load (1 min) before | raw mj_step [steps/s] | in-process RTF | RTF '
+          '| share of in-process | ticks/s | CPU per tick of each process [ms] | all [ms] |\n'
+          '|---|---|---|---|---|---|---|---|---|---|')
     for round_ in range(1, args.repeat + 1):
+        # the host's speed this round: graph figures compare only as shares of these
+        raw, _ = raw_mujoco()
+        rtf_inproc, _ = harness_rtf(args.preset)
         for kind in kinds:
             composed = kind == 'composed'
             nodes = ((SIM_PROCESS[True],) if composed else NODES[:3]) + \
@@ -267,7 +275,8 @@ def graph_ab(args) -> int:
                           else log_timing(out, composed=composed))
                 per_tick = {n: 1e3 * cpu.get(n, float('nan')) / 100.0 / timing['ticks_per_s']
                             for n in nodes}
-                print(f"| {round_} | {kind} | {before:.2f} | {timing['rtf']:.2f} | "
+                print(f"| {round_} | {kind} | {before:.2f} | {raw:,.0f} | {rtf_inproc:.2f} | "
+                      f"{timing['rtf']:.2f} | {timing['rtf'] / rtf_inproc:.1%} | "
                       f"{timing['ticks_per_s']:,.0f} | "
                       + ', '.join(f'{n} {per_tick[n]:.2f}' for n in nodes)
                       + f' | {sum(per_tick.values()):.2f} |', flush=True)
@@ -341,20 +350,25 @@ def main(argv=None) -> int:
     row('   BipedSim.step with ground, 1 ms tick [ticks/s]', f'{ticks:,.0f}')
     rtf_inproc, _ = harness_rtf(args.preset)
     row('2. gait_eval in-process real-time factor', f'{rtf_inproc:.1f}', '>= 10')
+
+    def share(rtf):
+        """A graph RTF with its share of the in-process RTF of this run: the figure that
+        compares across host states (the raw mj_step rate, row 1, says which state)."""
+        return f'{rtf:.2f} ({rtf / rtf_inproc:.1%} of 2.)'
     with tempfile.TemporaryDirectory() as tmp:
         graph_load = load()
         cpu = run_walk(Path(tmp) / 'graph', args.graph_seconds, args.preset, executor=executor,
                        bag=False)
         graph = log_timing(Path(tmp) / 'graph')
         row(f'3. three-node graph, sync, 1 ms: RTF ({graph_load} before)',
-            f"{graph['rtf']:.2f}", '>= 1.5')
+            share(graph['rtf']), '>= 1.5')
         row('   closed-loop ticks/s', f"{graph['ticks_per_s']:,.0f}", '>= 1500')
         cpu_rows(row, cpu, graph)
         graph_load = load()
         cpu = run_walk(Path(tmp) / 'sync', args.graph_seconds, args.preset, executor=executor)
         timing = bag_timing(Path(tmp) / 'sync' / 'bag')
         row(f'   the main job (scripts/walk, recorder too): RTF ({graph_load} before)',
-            f"{timing['rtf']:.2f}")
+            share(timing['rtf']))
         row('   closed-loop ticks/s', f"{timing['ticks_per_s']:,.0f}")
         for hop in ('sim_to_cpg', 'cpg_to_controller', 'controller_to_sim'):
             p50, p99 = timing[hop]
@@ -386,7 +400,7 @@ def main(argv=None) -> int:
             run_walk(Path(tmp) / f'p{period}', args.period_seconds, path, executor=executor,
                      bag=False)
             t = log_timing(Path(tmp) / f'p{period}', period)
-            row(f'   graph RTF at {period * 1e3:g} ms control', f"{t['rtf']:.2f}")
+            row(f'   graph RTF at {period * 1e3:g} ms control', share(t['rtf']))
     print('\n| measurement | value | target |\n|---|---|---|')
     for what, value, target in rows:
         print(f'| {what.strip()} | {value} | {target} |')
