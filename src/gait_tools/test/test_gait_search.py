@@ -408,9 +408,18 @@ def test_search_only_holds_the_other_parameters_at_the_presets_point(tmp_path):
 def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
     optuna = _optuna()
     storage = f'sqlite:///{tmp_path / "study.db"}'
-    searched = {'ankle_roll_damping_ratio': 0.04, 'uphill_hip_flexion_gain': 0.98}
-    # where the default's point lies in each range (0..1; log ranges in log space): far from
-    # the middle, where CMA-ES would start without a warm start
+    point = search_point_from_preset(load_preset('default'))
+
+    def where_in_range(name, value):
+        """0..1 across the parameter's range (log ranges in log space)."""
+        p = SEARCH_SPACE_BY_NAME[name]
+        return (math.log(value / p.low) / math.log(p.high / p.low) if p.log
+                else (value - p.low) / (p.high - p.low))
+    searched = {name: where_in_range(name, point[name])
+                for name in ('ankle_roll_damping_ratio', 'uphill_hip_flexion_gain')}
+    # the default's point lies far from the middle of each range, where CMA-ES would start
+    # without a warm start
+    assert all(abs(where - 0.5) > 0.1 for where in searched.values()), searched
     assert gait_search.main(TINY + ['--storage', storage, '--study', 'local', '--sampler',
                                     'cmaes', '--startup-trials', '0',
                                     '--search-only', ','.join(searched),
@@ -419,11 +428,8 @@ def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
     assert len(trials) == 3
     for trial in trials[1:]:            # the first is the warm-start point itself
         for name, where in searched.items():
-            p = SEARCH_SPACE_BY_NAME[name]
             value = trial.params[name]
-            at = (math.log(value / p.low) / math.log(p.high / p.low) if p.log
-                  else (value - p.low) / (p.high - p.low))
-            assert abs(at - where) < 4 * CMAES_SIGMA0, (name, value)
+            assert abs(where_in_range(name, value) - where) < 4 * CMAES_SIGMA0, (name, value)
 
 
 def test_a_resumed_study_goes_on_with_its_last_runs_sampler(tmp_path):

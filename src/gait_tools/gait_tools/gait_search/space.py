@@ -27,7 +27,8 @@ weighs as much as speed, and moving without counted steps is no walk (rollout_sc
 the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis Fig. 5.18), a
 faster one or one that never reaches the upslope does not (slope_rhythm_term). v13: the
 low-pass on the fed-back joint velocities searched (feedback_velocity_time_constant). v14: on
-the V, a climb slower than the descent scores too (thesis Fig. 5.17, slope_speed_term)."""
+the V, a climb slower than the descent scores too (thesis Fig. 5.17, slope_speed_term), and
+uphill_hip_flexion_gain reaches 3 (the controller's own range)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -136,12 +137,15 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
                     'trunk lean into the slope per rad of the ground-pitch estimate; 0 is the '
                     'thesis\' upright trunk. A v4 study stalled at the foot of the 10 deg '
                     'upslope with the trunk upright. Added in search space v5.'),
-    SearchParameter('uphill_hip_flexion_gain', 0.0, 2.0, False,
+    SearchParameter('uphill_hip_flexion_gain', 0.0, 3.0, False,
                     'hip target shift towards flexion per rad of upslope in the ground-pitch '
                     'estimate (posture_controller.laws.uphill_flexion_targets); 0 is the '
                     'thesis. Every v4/v5 trial stepped in place at the foot of the 10 deg '
                     'upslope; by hand, 1 rad/rad (with the knee gain 1) climbed it at 0.09 m/s. '
-                    'Added in search space v6.'),
+                    'Added in search space v6; up to 2 until v13. Measured by hand on a v14 '
+                    'gait: above 2 the climb slows and the CPG with it, as in thesis Fig. '
+                    '5.17-5.18 (at 2.5, 16 % and 8 % below the descent), below 1.9 both run '
+                    'faster uphill.'),
     SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
                     'knee target shift towards flexion per rad of upslope (see the hip gain); '
                     '0 is the thesis. Added in search space v6.'),
