@@ -28,8 +28,9 @@ from cpg_generator.speed import MAX_TABLE_SPEED_MPS, parse_schedule
 from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
 
 #: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
-#: (ten topics, one message each per tick; a 30 s walk writes about 87 MB).
-BAG_BYTES_PER_SIM_SECOND = 2.9e6
+#: (eleven topics, one message each per tick, /tf the largest, 1.1 MB/s of it; a 30 s walk
+#: writes about 123 MB).
+BAG_BYTES_PER_SIM_SECOND = 4.1e6
 
 #: The longest walk: the simulator's ``duration`` parameter allows up to this.
 MAX_DURATION_S = 1e6
