@@ -72,11 +72,11 @@ from tf2_msgs.msg import TFMessage
 
 from biped_sim.command_link import CommandLink
 from biped_sim.gait_monitor import GaitMonitor
-from biped_sim.ground_contact import GROUND_MODELS, GroundContactParams
+from biped_sim.ground_contact import FOOT_BODIES, GROUND_MODELS, GroundContactParams
 from biped_sim.simulator import (DEFAULT_FALL_HEIGHT_M, DEFAULT_FALL_TILT_DEG,
                                  DEFAULT_TORQUE_LIMITS, PHYSICS_TIMESTEP_S, BipedSim,
                                  SimulationDiverged)
-from biped_sim.model import JOINT_NAMES
+from biped_sim.model import IMU_SITE, JOINT_NAMES, TRUNK_BODY
 from biped_sim.pacing import RealtimePacer
 from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from biped_sim.urdf import WORLD_FRAME, JointFrames, kinematic_tree, urdf_text
@@ -261,16 +261,16 @@ class BipedSimNode(Node):
     def _make_messages(self) -> None:
         self.msg_joints = JointState(name=list(JOINT_NAMES))
         self.msg_imu = Imu()
-        self.msg_imu.header.frame_id = 'imu'
+        # frame ids: the frames of /tf and /tf_static (biped_sim.urdf), named as in the MJCF
+        self.msg_imu.header.frame_id = IMU_SITE
         self.msg_left = WrenchStamped()
-        self.msg_left.header.frame_id = 'l_foot'
         self.msg_right = WrenchStamped()
-        self.msg_right.header.frame_id = 'r_foot'
+        self.msg_left.header.frame_id, self.msg_right.header.frame_id = FOOT_BODIES
         self.msg_odom = Odometry()
-        self.msg_odom.header.frame_id = 'world'
-        self.msg_odom.child_frame_id = 'trunk'
+        self.msg_odom.header.frame_id = WORLD_FRAME
+        self.msg_odom.child_frame_id = TRUNK_BODY
         self.msg_status = GaitStatus()
-        self.msg_status.header.frame_id = 'world'
+        self.msg_status.header.frame_id = WORLD_FRAME
         self.msg_clock = Clock()
         self._tree = kinematic_tree()
         self._joint_frames = JointFrames(self._tree, JOINT_NAMES)
