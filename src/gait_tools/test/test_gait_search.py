@@ -264,6 +264,49 @@ def test_two_workers_share_one_study(tmp_path):
     assert len(trials) == 2 and all(t.value is not None for t in trials)
 
 
+def _take_queued_trials(storage: str) -> list[int]:
+    """A worker process of the test below: take queued trials of study 'q' until none is left,
+    the way study.optimize asks for each of its trials; the ids it took."""
+    import optuna
+    from gait_tools.gait_search.study import _POP_LOCK, _pop_under_lock, make_storage
+    study = optuna.load_study(study_name='q', storage=make_storage(storage))
+    _pop_under_lock(study, _POP_LOCK)
+    taken = []
+    while (trial_id := study._pop_waiting_trial_id()) is not None:
+        taken.append(trial_id)
+    return taken
+
+
+def test_workers_of_one_search_take_each_queued_trial_once(tmp_path):
+    """Two workers on one SQLite study with queued (warm-start) trials: each queued trial goes
+    to one worker. Without the invocation's lock (set_pop_lock) 2 workers took 4 of 60 twice
+    here, and a trial run twice ended the search ("Cannot tell a COMPLETE trial")."""
+    import multiprocessing
+    optuna = _optuna()
+    from gait_tools.gait_search.study import make_storage, set_pop_lock
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    study = optuna.create_study(study_name='q', storage=make_storage(storage))
+    for k in range(60):
+        study.enqueue_trial({'x': float(k)})
+    context = multiprocessing.get_context('spawn')
+    with context.Pool(2, initializer=set_pop_lock, initargs=(context.Lock(),)) as pool:
+        first, second = pool.map(_take_queued_trials, [storage, storage], chunksize=1)
+    assert not set(first) & set(second)
+    assert sorted(first + second) == sorted(t._trial_id for t in study.trials)
+
+
+def test_a_two_worker_search_runs_its_warm_start_point_once(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    args = TINY[2:] + ['--trials', '4', '--storage', storage, '--study', 'warm',
+                       '--warm-start-preset', 'default']
+    args[args.index('--jobs') + 1] = '2'
+    assert gait_search.main(args) == 0
+    trials = optuna.load_study(study_name='warm', storage=storage).trials
+    assert len(trials) == 4 and all(t.value is not None for t in trials)
+    assert sum('fixed_params' in t.system_attrs for t in trials) == 1
+
+
 def refused(capsys, argv) -> str:
     """The error line of gait_search refusing `argv`: exit status 2 (argparse's usage error),
     nothing on stdout, the usage and one `gait_search: error: ...` line on stderr."""

@@ -24,7 +24,7 @@ from gait_tools.gait_search.space import (CPG, GAIT_TABLE, MATSUOKA, SPACES, Spa
                                           apply_overrides, nominal_preset, search_base)
 from gait_tools.gait_search.study import (StopSignals, WorkerJob, cmaes_start, describe_runs,
                                           make_sampler, make_storage, record_run, run_tag,
-                                          run_worker, split_trials, study_runs,
+                                          run_worker, set_pop_lock, split_trials, study_runs,
                                           warm_start_points)
 
 
@@ -249,7 +249,9 @@ def main(argv=None) -> int:
             if len(jobs) == 1:
                 run_worker(jobs[0])
             else:
-                with multiprocessing.get_context('spawn').Pool(len(jobs)) as pool:
+                context = multiprocessing.get_context('spawn')
+                with context.Pool(len(jobs), initializer=set_pop_lock,
+                                  initargs=(context.Lock(),)) as pool:
                     pool.map(run_worker, jobs, chunksize=1)
         except KeyboardInterrupt:
             print(f'\ngait_search: interrupted ({stop.name}); finished trials are in the study',

@@ -224,6 +224,35 @@ def _progress_callback(job: WorkerJob):
     return callback
 
 
+_POP_LOCK = None
+"""The lock this invocation's worker processes share (set_pop_lock, the pool's initializer)."""
+
+
+def set_pop_lock(lock) -> None:
+    """Give this worker process the invocation's lock around taking a queued trial."""
+    global _POP_LOCK
+    _POP_LOCK = lock
+
+
+def _pop_under_lock(study, lock) -> None:
+    """Make `study` take its queued (warm-start) trials one worker at a time.
+
+    optuna hands a queued trial to a worker by reading it as WAITING and writing RUNNING, made
+    atomic with SELECT ... FOR UPDATE, which SQLite does not have: two workers could both take
+    the one warm-start trial, and the second then failed the whole search ("Cannot tell a
+    COMPLETE trial"; optuna issue 4621). Measured here: 2 workers taking 60 queued trials of a
+    SQLite study took 4 of them twice. Under one lock per invocation, none. (Separate
+    invocations on one study get no lock: on PostgreSQL, as test_gait_search_postgres runs
+    them, FOR UPDATE does the same.) Study._pop_waiting_trial_id is optuna's, pinned at 5.1.
+    """
+    pop = study._pop_waiting_trial_id
+
+    def locked_pop():
+        with lock:
+            return pop()
+    study._pop_waiting_trial_id = locked_pop
+
+
 def run_worker(job: WorkerJob) -> int:
     """One worker: optimize `job.trials` trials (or until the timeout) on the shared study."""
     import optuna
@@ -232,6 +261,8 @@ def run_worker(job: WorkerJob) -> int:
     study = optuna.load_study(study_name=job.study, storage=make_storage(job.storage),
                               sampler=make_sampler(job.sampler, job.seed * 1000 + job.index,
                                                    job.startup_trials, job.x0))
+    if _POP_LOCK is not None:
+        _pop_under_lock(study, _POP_LOCK)
     timeout = None
     if job.timeout_s is not None:
         timeout = max(job.timeout_s - (time.time() - job.started), 0.0)
