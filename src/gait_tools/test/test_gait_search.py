@@ -469,6 +469,12 @@ def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):
                                     '--warm-start-preset', 'default']) == 0
     trials = optuna.load_study(study_name='local', storage=storage).trials
     assert len(trials) == 3
+    # resumed before CMA-ES saved its state (at the end of a generation): it starts again at
+    # the study's warm-start point, not at the middle of the ranges
+    assert gait_search.main(TINY + ['--storage', storage, '--study', 'local',
+                                    '--trials', '2']) == 0
+    trials = optuna.load_study(study_name='local', storage=storage).trials
+    assert len(trials) == 5
     for trial in trials[1:]:            # the first is the warm-start point itself
         for name, where in searched.items():
             value = trial.params[name]

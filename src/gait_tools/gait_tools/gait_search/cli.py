@@ -230,6 +230,12 @@ def main(argv=None) -> int:
             return 2
         print(f'gait_search: warm start: the point of preset {args.warm_start_preset!r} queued',
               file=sys.stderr)
+    if not queued and done_before:
+        # A resumed study: CMA-ES restores its state only at the end of a generation (about 14
+        # trials here), so a search stopped earlier would restart at the middle of the ranges;
+        # it restarts at the study's first warm-start point instead.
+        queued = [dict(t.params) for t in study.trials
+                  if 'fixed_params' in t.system_attrs and t.params][:1]
     started = time.time()
     run = run_tag(started)
     interrupted = False
