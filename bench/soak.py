@@ -25,7 +25,7 @@ seconds, with the sim time from the simulator's progress lines. Then it prints:
 The preset: `default` when cpg_generator's config/default.yaml exists, else `thesis` (said so
 on stderr), unless --preset is given. Discovery stays on this machine
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) in a domain of this run's own (--domain-id, default:
-the one scripts/walk claims). The run folder (the bag is about 4.1 MB per second of sim time) is a
+the one scripts/walk claims). The run folder (the bag is about 1.7 MB per second of sim time) is a
 temporary folder, removed at the end of a passing run unless --out or --keep is given.
 
 Exit status: 0 when the run completed and every criterion held; 1 when a criterion failed or

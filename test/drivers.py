@@ -73,20 +73,24 @@ class Listener:
                 for _, msg in items for field in non_finite_fields(msg)]
 
     def sim_time(self):
-        """Newest /clock [s], -1 before the first."""
-        clocks = self.received.get('/clock') or []
-        if not clocks:
-            return -1.0
-        clock = clocks[-1][1].clock
-        return clock.sec + clock.nanosec * 1e-9
+        """Newest sim time heard [s], -1 before any: the stamp of /joint_states (every state)
+        or /clock (every metrics_period-th), whichever is listened to and newer."""
+        newest = -1
+        for _, msg in (self.received.get('/joint_states') or [])[-1:]:
+            newest = stamp_ns(msg)
+        for _, msg in (self.received.get('/clock') or [])[-1:]:
+            newest = max(newest, stamp_of(msg.clock))
+        return -1.0 if newest < 0 else newest * 1e-9
 
 
 class CpgDriver:
-    """Feeds cpg_node one tick at a time and keeps its answers (`listen`)."""
+    """Feeds cpg_node one tick at a time and keeps its answers (`listen`). `state_per_answer`:
+    the node runs with metrics_period 1, so `tick` also waits for the tick's /cpg/state."""
 
-    def __init__(self, node):
+    def __init__(self, node, state_per_answer=False):
         qos = QoSProfile(depth=100)
         self.node = node
+        self.state_per_answer = state_per_answer
         self.joints = node.create_publisher(JointState, '/joint_states', qos)
         self.left = node.create_publisher(WrenchStamped, '/left_foot/wrench', qos)
         self.right = node.create_publisher(WrenchStamped, '/right_foot/wrench', qos)
@@ -118,10 +122,11 @@ class CpgDriver:
 
     def tick(self, t_ns, **inputs):
         """`send` one tick (sync mode), wait for its answer, return the targets [rad]."""
-        n = len(self.targets)
+        n, m = len(self.targets), len(self.states)
         self.send(t_ns, **inputs)
-        assert spin_until(self.node, lambda: len(self.targets) > n
-                          and len(self.states) > n, 20), f'no answer to the tick at {t_ns} ns'
+        assert spin_until(self.node, lambda: len(self.targets) > n and (
+            not self.state_per_answer or len(self.states) > m), 20), \
+            f'no answer to the tick at {t_ns} ns'
         answer = self.targets[-1]
         assert stamp_ns(answer) == t_ns
         return list(answer.position)

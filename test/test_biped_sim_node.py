@@ -1,5 +1,6 @@
-"""biped_sim_node as a process: sync mode answers each command with one state per topic,
-stamps advance by control_period, bad commands are rejected and the node stays up."""
+"""biped_sim_node as a process: sync mode answers each command with one state on each of the
+loop's topics (the metrics-only ones with every metrics_period-th), stamps advance by
+control_period, bad commands are rejected and the node stays up."""
 import re
 
 from geometry_msgs.msg import WrenchStamped
@@ -53,7 +54,7 @@ def test_sync_mode_answers_each_command_with_one_state(spawn, ros_node):
     for key in ('imu', 'left', 'right'):
         assert [stamp(m) for m in rec.received[key]] == stamps, key
     clocks = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for m in rec.received['clock']]
-    assert clocks == stamps
+    assert clocks == stamps[::10]   # metrics_period 10: ticks 0, 10, 20
     js = rec.received['joints'][-1]
     assert list(js.name) == list(JOINT_NAMES)
     assert len(js.position) == len(js.velocity) == len(js.effort) == 10
@@ -127,7 +128,7 @@ def test_pause_reset_and_push(spawn, ros_node):
     wrench.force.x = 20.0            # 20 N for the default 0.1 s: 2 N s on 2.8 kg
     push.publish(wrench)
     spin_until(ros_node, lambda: False, timeout=0.3)
-    step(60)
+    step(60)   # 60 periods after the reset: a metrics_period tick, which sends odom
     # /ground_truth/odom is sent after /joint_states: on a loaded host its reader can be
     # tens of states behind when the last joint state arrives, so wait for the last tick's
     last = max(stamp(m) for m in rec.received['joints'])
@@ -214,7 +215,8 @@ def test_realtime_mode_reports_the_command_latency(spawn, ros_node):
 def test_a_late_subscriber_gets_the_robot_description_and_the_fixed_frames(spawn, ros_node):
     """/robot_description and /tf_static are sent once at start, transient_local: a viewer
     that subscribes after the node has been stepping still gets them (as from
-    robot_state_publisher); /tf comes with every state, stamped like /joint_states."""
+    robot_state_publisher); /tf comes with every metrics_period-th state (10), stamped like
+    /joint_states."""
     from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
     from std_msgs.msg import String
     from tf2_msgs.msg import TFMessage
@@ -224,10 +226,10 @@ def test_a_late_subscriber_gets_the_robot_description_and_the_fixed_frames(spawn
     tf = []
     ros_node.create_subscription(TFMessage, '/tf', tf.append, QoSProfile(depth=100))
     assert spin_until(ros_node, lambda: rec.count() >= 1 and tf), 'no first state'
-    for k in range(1, 6):
+    for k in range(1, 21):
         rec.commands.publish(Float64MultiArray(data=[0.0] * len(JOINT_NAMES)))
         assert spin_until(ros_node, lambda: rec.count() >= k + 1)
-    assert spin_until(ros_node, lambda: len(tf) >= 6)
+    assert spin_until(ros_node, lambda: len(tf) >= 3)
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
     description, static = [], []
@@ -236,8 +238,8 @@ def test_a_late_subscriber_gets_the_robot_description_and_the_fixed_frames(spawn
     assert spin_until(ros_node, lambda: description and static), 'nothing for a late reader'
     assert '<robot name="biped">' in description[0].data
     assert {t.child_frame_id for t in static[0].transforms} == {'l_foot', 'r_foot', 'imu'}
-    assert [stamp(m) for m in rec.received['joints']][:6] == [
-        stamp(m.transforms[0]) for m in tf][:6]
+    assert [stamp(m) for m in rec.received['joints']][::10] == [
+        stamp(m.transforms[0]) for m in tf]
     children = {t.child_frame_id for t in tf[-1].transforms}
     assert 'trunk' in children and len(children) == 1 + len(JOINT_NAMES)
     assert tf[-1].transforms[0].header.frame_id == 'world'

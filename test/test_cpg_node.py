@@ -1,5 +1,5 @@
-"""cpg_node as a process: one CpgState and one target message per joint state, live
-parameter changes validated."""
+"""cpg_node as a process: one target message per joint state and a CpgState with every
+metrics_period-th, live parameter changes validated."""
 import math
 import signal
 
@@ -19,13 +19,15 @@ NODE = ['scripts/run', 'cpg_generator', 'cpg_node']
 JOINTS = list(CPG_JOINT_NAMES)
 
 
-def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
-    spawn(NODE + ['--ros-args', '-p', 'w_extensor_flexor:=2.6'])
+def test_publishes_targets_per_joint_state_and_its_state_every_metrics_period(spawn,
+                                                                             ros_node):
+    spawn(NODE + ['--ros-args', '-p', 'w_extensor_flexor:=2.6'])   # metrics_period 10
     driver = CpgDriver(ros_node)
     for k in range(50):  # one tick in flight at a time, as the simulator does in sync mode
         driver.tick(k * MS, forces=(20.0, 0.0))
     spin_until(ros_node, lambda: False, timeout=0.3)
-    assert len(driver.states) == 50 and len(driver.targets) == 50
+    assert len(driver.targets) == 50
+    assert [stamp_ns(m) for m in driver.states] == [k * MS for k in range(0, 50, 10)]
     last = driver.states[-1]
     assert last.model == 'matsuoka'
     assert list(last.oscillator_names) == JOINTS
@@ -39,12 +41,12 @@ def test_publishes_state_and_targets_per_joint_state(spawn, ros_node):
     assert list(driver.states[0].u_extensor) != list(last.u_extensor)
     assert [stamp_ns(m) for m in driver.targets] == [k * MS for k in range(50)]
     assert list(driver.targets[-1].name) == JOINTS
-    assert list(driver.targets[-1].position) == list(last.output)
+    assert list(driver.targets[40].position) == list(last.output)
 
 
 def test_live_parameter_changes_and_rejections(spawn, ros_node):
-    spawn(NODE)
-    driver = CpgDriver(ros_node)
+    spawn(NODE + ['--ros-args', '-p', 'metrics_period:=1'])   # a /cpg/state per answer
+    driver = CpgDriver(ros_node, state_per_answer=True)
     ok = set_parameters(ros_node, 'cpg_node', [Parameter('tonic_input', value=6.0)])
     assert ok[0].successful
     driver.tick(0)
@@ -126,8 +128,9 @@ def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spa
     preset = preset_path('default')
     table = table_from_values(load_params_file(preset)['cpg_node'], 'matsuoka')
     proc = spawn(NODE + ['--ros-args', '--params-file', str(preset), '-p',
-                         'command_timeout:=0.5', '-p', 'max_acceleration:=1.0'])
-    driver = CpgDriver(ros_node)
+                         'command_timeout:=0.5', '-p', 'max_acceleration:=1.0',
+                         '-p', 'metrics_period:=1'])
+    driver = CpgDriver(ros_node, state_per_answer=True)
     cmd_vel = ros_node.create_publisher(Twist, '/cmd_vel', 10)
     assert wait_for_subscribers(ros_node, [cmd_vel], 60)
     driver.tick(0)
@@ -174,8 +177,8 @@ def test_cmd_vel_commands_the_speed_bad_values_do_not_and_the_timeout_stands(spa
 
 
 def test_a_preset_without_a_table_ignores_cmd_vel_and_says_so(spawn, ros_node):
-    proc = spawn(NODE)
-    driver = CpgDriver(ros_node)
+    proc = spawn(NODE + ['--ros-args', '-p', 'metrics_period:=1'])
+    driver = CpgDriver(ros_node, state_per_answer=True)
     driver.tick(0)
     assert not driver.states[-1].speed_commanded and _speeds(driver) == (0.0, 0.0)
     bad = set_parameters(ros_node, 'cpg_node', [Parameter('speed', value=0.1)])

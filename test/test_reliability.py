@@ -589,7 +589,7 @@ def start_loop(procs, duration=0.0, controller_args=(), tag='', sim_args=(), wai
 def test_killed_controller_restarts_and_the_run_completes(procs, ros_node):
     # The listener first and /clock in the simulator's wait: the 2 s run cannot end before the
     # test hears it (with the EventsExecutor it once did, the /clock pair not matched yet).
-    listen = Listener(ros_node, ['/clock'])
+    listen = Listener(ros_node, ['/clock', '/joint_states'])
     cpg, controller, sim = start_loop(procs, duration=2.0, wait_for=('/clock',))
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.5, 120), sim.text()[-2000:]
     assert listen.messages('/clock')[0].clock.sec == 0 and \
@@ -671,7 +671,7 @@ def test_killed_cpg_with_the_default_wait_keeps_the_sim_stepping(procs, ros_node
     answered only when its timer happened to beat the copy: 1 to 5 ticks in 15 s). Waiting
     from the first copy of each stamp, it answers about once per 1.1 s (8 ticks in 15 s with
     another job on both cores here)."""
-    listen = Listener(ros_node, ['/clock'])
+    listen = Listener(ros_node, ['/clock', '/joint_states'])
     cpg, controller, sim = start_loop(procs, sim_args=('-p', 'sync_timeout:=0.5'),
                                       wait_for=('/clock',))
     assert spin_until(ros_node, lambda: listen.sim_time() >= 0.3, 120), sim.text()[-2000:]

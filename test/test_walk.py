@@ -3,8 +3,9 @@
 - the recorded joint trajectory equals the in-process harness's (graph == harness), also with
   the three loop nodes composed in one process (--composed);
 - two sync runs are identical;
-- the bag holds exactly one message per tick on every topic (one of /robot_description and
-  /tf_static); the report's summary agrees with gait_eval's; it opens with the `mcap` library
+- the bag holds exactly one message per tick on every loop topic, one per metrics_period
+  ticks (and the last) on the metrics-only ones, one of /robot_description and /tf_static;
+  the report's summary agrees with gait_eval's; it opens with the `mcap` library
   and mcap-ros2-support (not rosbags, which wrote it), as Foxglove and other MCAP tools read
   it; its URDF, read with ROS's URDF parser, and its joint angles give its /tf;
 - SIGINT mid-run leaves a finalised bag and none of the walk's processes;
@@ -23,18 +24,25 @@ from ros_helpers import (NODE_EXECUTABLES, descendants, left_running, processes_
                          spin_until, watch_descendants)
 
 from biped_sim.terrain import TerrainSpec
-from gait_tools.bag import (GRAPH_TOPICS, LATCHED_TOPICS, OPTIONAL_TOPICS, bag_summary,
-                            read_messages)
+from gait_tools.bag import (GRAPH_TOPICS, LATCHED_TOPICS, METRICS_TOPICS, OPTIONAL_TOPICS,
+                            bag_summary, read_messages)
 from gait_tools.gait_eval import DEFAULT_PRESET
 from gait_tools.gait_report import FIGURES
 from gait_tools.harness import ClosedLoop, load_preset, with_speed
 from gait_tools.series import read_walk
+from node_support.messages import METRICS_PERIOD
 
 GRAPH_SECONDS = 10.0
 TICK_NS = 1_000_000          # the default preset's control_period, 1 ms
 #: The simulator publishes the state of t = 0 when it starts stepping and of every tick after
 #: it, the last at t = GRAPH_SECONDS (then it exits): 10001 states.
 TICKS = int(round(GRAPH_SECONDS * 1e9 / TICK_NS)) + 1
+
+
+def metrics_ticks(ticks: int) -> np.ndarray:
+    """The ticks of a run of `ticks` states (no fall, no speed change) whose state carries the
+    metrics-only topics (bag.METRICS_TOPICS): every METRICS_PERIOD-th, the first and the last."""
+    return np.union1d(np.arange(0, ticks, METRICS_PERIOD), [ticks - 1])
 
 
 def walk(ros_env, out, *args, timeout=600):
@@ -107,9 +115,11 @@ def assert_equals_the_harness(bag, seconds):
             ('CPG targets', series.targets_t, series.targets, trace['targets']),
             ('trunk position', series.odom_t, series.trunk_position, trace['trunk'])):
         first = first_per_stamp(stamps)
-        assert np.array_equal(np.round(stamps[first] * 1e9).astype(np.int64), expected_ns), \
-            f'{label}: {len(first)} stamps, not the {ticks} ticks'
-        difference = np.abs(graph[first] - ours).max()
+        rows = metrics_ticks(ticks) if label == 'trunk position' else np.arange(ticks)
+        assert np.array_equal(np.round(stamps[first] * 1e9).astype(np.int64),
+                              expected_ns[rows]), \
+            f'{label}: {len(first)} stamps, not the {len(rows)} ticks'
+        difference = np.abs(graph[first] - ours[rows]).max()
         assert difference < 1e-6, f'max {label} difference {difference}'
 
 
@@ -129,16 +139,18 @@ def message_stamps(bag):
 
 
 def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run):
-    """Exactly one message per tick on every topic, TICKS each, and why:
+    """Exactly one message per tick on every loop topic, TICKS each, one per METRICS_PERIOD
+    ticks on the metrics-only ones, and why:
 
-    - the simulator's eight topics (/left_foot/wrench, /right_foot/wrench, /imu,
-      /joint_states, /clock, /ground_truth/odom, /gait/status, /tf): one of each per state it
-      publishes, stamped with the state's time (/clock carries it as its clock), from t = 0
-      to t = 10 s; /robot_description and /tf_static once, at start. It sends a state again
-      only when no command came for sync_timeout (1 s of wall time), a stall that makes this
-      fail by design;
-    - /cpg/joint_targets and /cpg/state: cpg_node answers each joint state once (with both
-      wrenches of its stamp), the first (t = 0, dt = 0, not integrated) included;
+    - the simulator's loop topics (/left_foot/wrench, /right_foot/wrench, /imu,
+      /joint_states): one of each per state it publishes, stamped with the state's time, from
+      t = 0 to t = 10 s; its metrics-only topics (/clock, /ground_truth/odom, /gait/status,
+      /tf) with the states of metrics_ticks (/clock carries the stamp as its clock);
+      /robot_description and /tf_static once, at start. It sends a state again only when no
+      command came for sync_timeout (1 s of wall time), a stall that makes this fail by design;
+    - /cpg/joint_targets: cpg_node answers each joint state once (with both wrenches of its
+      stamp), the first (t = 0, dt = 0, not integrated) included; /cpg/state with the answers
+      of metrics_ticks (the commanded speed, the preset's nominal one, does not change);
     - /effort_controller/commands: the controller answers each tick once when all five of
       its inputs are in, the last too (t = 10 s; the simulator, done, does not apply it).
       Float64MultiArray has no stamp, so it is counted only.
@@ -156,10 +168,12 @@ def test_bag_has_one_message_per_tick_and_the_report_matches_gait_eval(graph_run
     for topic in LATCHED_TOPICS:
         assert summary['topics'][topic]['count'] == 1, topic
     for topic in set(GRAPH_TOPICS) - set(OPTIONAL_TOPICS) - set(LATCHED_TOPICS):
-        assert summary['topics'][topic]['count'] == TICKS, \
+        wanted = (expected_ns if topic not in METRICS_TOPICS
+                  else [expected_ns[k] for k in metrics_ticks(TICKS)])
+        assert summary['topics'][topic]['count'] == len(wanted), \
             (topic, summary['topics'][topic]['count'], stalls[:3])
         if topic != '/effort_controller/commands':
-            assert sorted(stamps[topic]) == expected_ns, (topic, stalls[:3])
+            assert sorted(stamps[topic]) == wanted, (topic, stalls[:3])
     page = (out / 'report' / 'index.html').read_text()
     for name, _ in FIGURES:
         assert (out / 'report' / name).stat().st_size > 0, name

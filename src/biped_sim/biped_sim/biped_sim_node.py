@@ -3,9 +3,10 @@
 A thin node around :class:`biped_sim.BipedSim`. Each control period it publishes the state
 of tick t, all stamped t (sim time), in this order: /left_foot/wrench, /right_foot/wrench,
 /imu, /joint_states (the loop's inputs, the joint state last of them), then /clock,
-/ground_truth/odom, /gait/status and /tf (nothing in the loop waits for those). It applies
-the torques of /effort_controller/commands (Float64MultiArray in the order of the `joints`
-parameter).
+/ground_truth/odom, /gait/status and /tf, which nothing in the loop reads: those with every
+`metrics_period`-th state (the first included) and with the last state (`duration`), the first
+fallen one and the one after a reset. It applies the torques of /effort_controller/commands
+(Float64MultiArray in the order of the `joints` parameter).
 
 Modes (parameter `mode`):
 - sync (default): publish tick t, wait for the command that answers it, step, publish
@@ -82,6 +83,7 @@ from biped_sim.terrain import MAX_SEED, TERRAIN_KINDS, TerrainSpec
 from biped_sim.urdf import WORLD_FRAME, JointFrames, kinematic_tree, urdf_text
 from cpg_msgs.msg import GaitStatus
 from node_support import parameters as spec_params
+from node_support.messages import METRICS_PERIOD
 from node_support.qos import create_latched_publisher, create_publisher, input_qos
 from node_support.executor import run_node
 from node_support.spec import ParameterSpec
@@ -141,6 +143,11 @@ PARAMETER_SPECS = (
                   10.0),
     ParameterSpec('duration', float, 0.0, 's', 'sim time after which the node exits; 0 runs until '
                   'stopped', 0.0, 1e6),
+    ParameterSpec('metrics_period', int, METRICS_PERIOD, '',
+                  'publish /clock, /ground_truth/odom, /gait/status and /tf (nothing in the '
+                  'loop reads them) with every this many states: with the first, then every '
+                  'metrics_period control periods, and always with a fall, a reset and the '
+                  'last state (duration)', 1, 1000),
     ParameterSpec('progress_period', float, 0.0, 's', 'log a progress line (t, distance, speed, '
                   'touchdowns) every this much sim time; 0 disables it', 0.0, 3600.0),
     ParameterSpec('viewer', bool, False, '', 'open the MuJoCo viewer (needs a display)'),
@@ -190,6 +197,9 @@ class BipedSimNode(Node):
         self.command_timeout = p['command_timeout']
         self.sync_timeout = p['sync_timeout']
         self.progress_ns = int(round(p['progress_period'] * 1e9))
+        self.metrics_period = p['metrics_period']
+        self._ticks = 0   # control periods stepped since stepping began or the last reset
+        self._fall_tick = False   # the state of this tick is the first fallen one
         self._next_progress_ns = self.progress_ns
 
         try:
@@ -304,12 +314,12 @@ class BipedSimNode(Node):
         """Sim time of the current state [ns], monotonic across resets."""
         return self._time_offset_ns + self.sim.time_ns
 
-    def _publish_state(self) -> None:
+    def _publish_state(self, last: bool = False) -> None:
         # The loop's inputs first, so cpg_node (and in sync mode the whole chain) starts on
         # tick t while the metrics-only topics are still being sent: the wrenches and /imu,
         # then /joint_states, last of the loop's inputs (in realtime mode the controller and
         # cpg_node answer a joint state with the newest of the others: those of tick t),
-        # then /clock, /ground_truth/odom and /gait/status.
+        # then, on the ticks of metrics_period, /clock, /ground_truth/odom, /gait/status, /tf.
         sim, t = self.sim, self.now_ns
         self._last_publish_wall = time.monotonic()
         for msg, pub, wrench in ((self.msg_left, self.pub_left, sim.left_foot_wrench),
@@ -334,7 +344,11 @@ class BipedSimNode(Node):
         js.velocity = sim.joint_velocities.tolist()
         js.effort = sim.joint_efforts.tolist()
         self.pub_joints.publish(js)
+        if last or self._fall_tick or self._ticks % self.metrics_period == 0:
+            self._publish_metrics()
 
+    def _publish_metrics(self) -> None:
+        sim, t = self.sim, self.now_ns
         _stamp(self.msg_clock.clock, t)
         self.pub_clock.publish(self.msg_clock)
 
@@ -390,7 +404,8 @@ class BipedSimNode(Node):
             self.get_logger().info(f'progress: t = {t * 1e-9:.1f} s, distance {m.distance:.3f}'
                                    f' m, speed {m.speed:.3f} m/s, {len(m.touchdowns)} '
                                    f'touchdowns{", FALLEN" if m.fallen else ""}')
-        if self.monitor.fallen and not self._fall_logged:
+        self._fall_tick = self.monitor.fallen and not self._fall_logged
+        if self._fall_tick:
             self._fall_logged = True
             self.get_logger().warning(f'the robot fell at t = {t * 1e-9:.3f} s: '
                                       f'{self.monitor.fall_reason}')
@@ -412,9 +427,10 @@ class BipedSimNode(Node):
             self.get_logger().error(f'simulation diverged ({exc}); resetting the robot')
             self._reset_robot()
             return
+        self._ticks += 1
         self._update_monitor()
         if self.duration_ns and self.now_ns >= self.duration_ns:
-            self._publish_state()
+            self._publish_state(last=True)
             wall = time.monotonic() - self._began_wall
             sim_s = (self.now_ns - self._began_ns) * 1e-9
             self.get_logger().info(
@@ -517,7 +533,8 @@ class BipedSimNode(Node):
         self._link.reset()
         self._torques[:] = 0.0
         self.monitor.reset(self.sim.trunk_position[0], self.now_ns)
-        self._fall_logged = False
+        self._fall_logged = self._fall_tick = False
+        self._ticks = 0
         self._publish_state()
 
     def _on_reset(self, request, response):

@@ -7,7 +7,9 @@ knee angles and rates of that state as feedback, gated per leg by stance (node_s
 in when the foot's normal force rises above `stance_threshold_on`, out when it falls below
 `stance_threshold_off`). It publishes the joint targets theta_hat on
 /cpg/joint_targets (sensor_msgs/JointState: the four `joint_names`, positions in rad,
-stamped like the state it answers) and the neural state on /cpg/state (cpg_msgs/CpgState).
+stamped like the state it answers) and the neural state on /cpg/state (cpg_msgs/CpgState),
+which nothing in the loop reads: with every `metrics_period`-th answer (the first included)
+and whenever the commanded speed changes.
 
 Modes (parameter `mode`): in sync, the joint state and both foot wrenches of one tick are
 paired by stamp, so every run computes the same thing; in realtime, the newest wrenches are
@@ -95,6 +97,9 @@ class CpgNode(Node):
                 f'joint_names={self.joint_names}: need 4 distinct names (l_hip, l_knee, '
                 'r_hip, r_knee order)')
         self.mode = node_values['mode']
+        self.metrics_period = node_values['metrics_period']
+        self._answered = 0   # joint states answered (each /cpg/joint_targets sent)
+        self._state_commanded = None   # the commanded speed the last /cpg/state said
         try:
             self.feet = FeetStance(node_values['stance_threshold_on'],
                                    node_values['stance_threshold_off'])
@@ -326,6 +331,13 @@ class CpgNode(Node):
         targets.header.stamp = stamp
         targets.position = cpg.targets.tolist()
         self.pub_targets.publish(targets)
+        speed = self.speed
+        commanded = None if speed is None else speed.commanded
+        due = self._answered % self.metrics_period == 0 or commanded != self._state_commanded
+        self._answered += 1
+        if not due:
+            return
+        self._state_commanded = commanded
         state = self._state_msg
         state.header.stamp = stamp
         state.u_extensor = cpg.u_extensor.tolist()
@@ -340,7 +352,6 @@ class CpgNode(Node):
         state.output = cpg.targets.tolist()
         state.tonic_input = float(cpg.tonic_input)
         state.frequency = float(cpg.frequency_hz)
-        speed = self.speed
         state.speed_commanded = speed is not None
         state.commanded_speed = 0.0 if speed is None else speed.commanded
         state.speed = 0.0 if speed is None else speed.ramped

@@ -28,6 +28,7 @@ from typing import Any
 
 import yaml
 from node_support.joints import CPG_JOINT_NAMES  # noqa: F401 (re-exported)
+from node_support.messages import METRICS_PERIOD
 from node_support.spec import ParameterSpec
 from node_support.stance import STANCE_SPECS
 
@@ -176,6 +177,10 @@ NODE_SPECS = (
     ParameterSpec('mode', str, 'sync', '', "'sync' (pair inputs by stamp) or 'realtime' "
                   '(newest wrenches)', choices=('sync', 'realtime')),
     *STANCE_SPECS,   # a leg's feedback is active while its foot is in stance
+    ParameterSpec('metrics_period', int, METRICS_PERIOD, '',
+                  'publish /cpg/state (nothing in the loop reads it) with every this many '
+                  'answered joint states: the first, then every metrics_period, and whenever '
+                  'the commanded speed changes', 1, 1000),
     ParameterSpec('ready_when_matched', list, [], '',
                   'entries /cpg/joint_targets:N, /cpg/state:N (N >= 0 readers, default 1): '
                   'create ~/ready once each writer has matched N readers; empty: at once',

@@ -46,6 +46,12 @@ GRAPH_TOPICS: dict[str, str] = {
     '/robot_description': 'std_msgs/msg/String',
 }
 
+#: Graph topics nothing in the loop reads, published with every `metrics_period`-th state
+#: (biped_sim_node, cpg_node; node_support.messages.METRICS_PERIOD) and the states that matter
+#: to a reader (the first, the last, a fall, a reset, a change of the commanded speed); the
+#: other topics go with every state.
+METRICS_TOPICS = ('/clock', '/ground_truth/odom', '/gait/status', '/tf', '/cpg/state')
+
 #: Graph topics that carry messages only when a user sends some (live speed commands): recorded,
 #: but the recorder's readiness does not wait for a publisher of them.
 OPTIONAL_TOPICS = ('/cmd_vel',)

@@ -74,6 +74,19 @@ def _at(t_source: np.ndarray, values: np.ndarray, t_wanted: np.ndarray) -> np.nd
     return values[order[np.clip(position, 0, len(order) - 1)]]
 
 
+def _interpolated(t_source: np.ndarray, values: np.ndarray, t_wanted: np.ndarray) -> np.ndarray:
+    """Rows of `values` (1-D or 2-D) at each wanted time, linear between the samples and held
+    beyond them. The trunk pose comes with every metrics_period-th state and always with the
+    first and the last (biped_sim_node), the joints with every state: the pose is exact at its
+    samples and interpolated between them."""
+    first = _unique_ticks(t_source)
+    order = first[np.argsort(t_source[first], kind='stable')]
+    ts, rows = t_source[order], np.asarray(values)[order]
+    if rows.ndim == 1:
+        return np.interp(t_wanted, ts, rows)
+    return np.column_stack([np.interp(t_wanted, ts, column) for column in rows.T])
+
+
 def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
     """(summary with gait_eval's keys, the truncated arrays used for the figures)."""
     ticks = _unique_ticks(s.joints_t)
@@ -89,7 +102,10 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
                          ('pair of foot wrenches (left and right of one stamp)', s.wrench_t)):
         if stamps.size == 0:
             raise ValueError(f'the bag holds no {what}')
-    trunk_x = _at(s.odom_t, s.trunk_position[:, 0], t)
+    trunk_position = _interpolated(s.odom_t, s.trunk_position, t)
+    trunk_orientation = _interpolated(s.odom_t, s.trunk_orientation, t)
+    trunk_orientation /= np.linalg.norm(trunk_orientation, axis=1, keepdims=True)
+    trunk_x = trunk_position[:, 0]
     hip_target = _at(s.targets_t, s.targets[:, 0], t)
     lf, rf = _at(s.wrench_t, s.left_force_z, t), _at(s.wrench_t, s.right_force_z, t)
     commanded = _at(s.cpg_t, s.commanded_speed, t) if s.cpg_t.size else np.full(t.size, np.nan)
@@ -113,8 +129,7 @@ def summarize(s: WalkSeries, terrain: TerrainSpec) -> tuple[dict, dict]:
     arrays = {'t': t, 'trunk_x': trunk_x, 'hip_target': hip_target, 'commanded': commanded,
               'position': s.position[rows], 'velocity': s.velocity[rows],
               'effort': s.effort[rows], 'touchdowns': touchdowns,
-              'trunk_position': _at(s.odom_t, s.trunk_position, t),
-              'trunk_orientation': _at(s.odom_t, s.trunk_orientation, t)}
+              'trunk_position': trunk_position, 'trunk_orientation': trunk_orientation}
     return summary, arrays
 
 

@@ -28,9 +28,9 @@ from cpg_generator.speed import MAX_TABLE_SPEED_MPS, parse_schedule
 from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
 
 #: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
-#: (eleven topics, one message each per tick, /tf the largest, 1.1 MB/s of it; a 30 s walk
-#: writes about 123 MB).
-BAG_BYTES_PER_SIM_SECOND = 4.1e6
+#: (the loop's six topics one message each per tick, the five metrics-only ones with every 10th
+#: tick: 1.69 MB measured for a 10 s walk; a 30 s walk writes about 51 MB).
+BAG_BYTES_PER_SIM_SECOND = 1.7e6
 
 #: The longest walk: the simulator's ``duration`` parameter allows up to this.
 MAX_DURATION_S = 1e6

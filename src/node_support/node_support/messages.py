@@ -9,6 +9,15 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
+METRICS_PERIOD = 10
+"""Default `metrics_period` of biped_sim_node and cpg_node: the topics nothing in the loop
+reads (/clock, /ground_truth/odom, /gait/status, /tf; /cpg/state) go with every 10th state,
+100 Hz at the 1 ms period, and with the states that matter to a reader (the first, the last,
+a fall, a reset; a change of the commanded speed). What reads them needs no more: the report
+interpolates the trunk between poses (at 0.15 m/s it moves 1.5 mm in 10 ms), the video shows
+30 frames/s, a viewer draws /tf at tens of Hz. The recorder then takes 6.5 messages a tick
+on average instead of 11 (docs/performance.md)."""
+
 #: The two foot wrench inputs of the CPG and the controller: input name -> topic.
 WRENCH_TOPICS = {'left_wrench': '/left_foot/wrench', 'right_wrench': '/right_foot/wrench'}
 
