@@ -4,7 +4,7 @@
     source scripts/env.sh
     python bench/walking_envelope.py [--preset default | --params FILE.yaml] [--jobs N]
                                      [--quick] [--robot-only | --ablation-only]
-                                     [--latency-ms MS]
+                                     [--latency-ms MS] [--target-lag-periods N]
                                      [--json OUT.json]
 
 Runs, on the preset (default: the 'default' preset that gait_eval and the nodes use):
@@ -30,7 +30,9 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
   these.
 
 --latency-ms runs every case (the thesis preset's aside) with that command latency and 1 ms
-of jitter on top of its own.
+of jitter on top of its own; --target-lag-periods N every case (the thesis preset's aside)
+with the controller answering each state with the CPG targets of N states before (1: the
+pipelined sync loop, scripts/walk --target-lag-periods 1).
 
 Each run is exactly one gait_eval invocation (the command is printed with it), here composed
 in process (gait_tools.harness) and spread over --jobs processes. Not a unit test: about
@@ -49,8 +51,10 @@ from pathlib import Path
 
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
+from cpg_generator.speed import TABLE_PREFIX
 from gait_tools.harness import ClosedLoop, Push, load_preset
-from gait_tools.robot_timing import LATENCY_RANGE_S, LoopTiming, ModelError
+from gait_tools.robot_timing import (LATENCY_RANGE_S, TARGET_LAG_RANGE_PERIODS, LoopTiming,
+                                     ModelError)
 from gait_tools.walk_options import check_preset
 from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 from posture_controller.parameters import slope_term_ablations
@@ -94,11 +98,12 @@ class Case:
     ground_stiffness: float = THESIS_STIFFNESS
     friction: float = ModelError().friction
     imu_noise_rad: float = 0.0
+    target_lag_periods: int = 0
 
     def timing(self) -> LoopTiming:
         return LoopTiming(control_period_s=self.control_period_s,
                           latency_s=self.latency_ms / 1e3, jitter_s=self.jitter_ms / 1e3,
-                          seed=self.seed)
+                          seed=self.seed, target_lag_periods=self.target_lag_periods)
 
     def model(self) -> ModelError:
         return ModelError(mass_scale=self.mass_scale, ground_stiffness=self.ground_stiffness,
@@ -130,13 +135,15 @@ class Case:
                            ('latency_ms', '--latency-ms'), ('jitter_ms', '--jitter-ms'),
                            ('mass_scale', '--mass-scale'),
                            ('ground_stiffness', '--ground-stiffness'),
-                           ('friction', '--friction'), ('imu_noise_rad', '--imu-noise')):
+                           ('friction', '--friction'), ('imu_noise_rad', '--imu-noise'),
+                           ('target_lag_periods', '--target-lag-periods')):
             if getattr(self, name) != getattr(default, name):
                 parts.append(f'{flag} {getattr(self, name):g}')
         command = ' '.join(parts) + ' --json'
         if self.overrides:
             changed = ', '.join(f'{node} {k}: {v}' for node, k, v in self.overrides)
-            command += f'   # with {changed} (in a copy of the preset file)'
+            command += (f'   # with {changed} (in a copy of the preset file; a gait table '
+                        'column: in every row)')
         return command
 
 
@@ -222,7 +229,11 @@ def run_case(case: Case) -> dict:
     warnings.simplefilter('ignore', OscillationConditionWarning)
     preset = load_preset(case.preset)
     for node, name, value in case.overrides:
-        preset[node][name] = value
+        column = f'{TABLE_PREFIX}{name}'
+        if column in preset[node]:   # a gait table's column: the value in every row
+            preset[node][column] = [value] * len(preset[node][column])
+        else:
+            preset[node][name] = value
     loop = ClosedLoop(preset, case.terrain(), case.timing(), case.model())
     push = None if case.push is None else Push(*case.push)
     result = loop.run(case.duration_s, push=push)
@@ -355,6 +366,10 @@ def main(argv=None) -> int:
     parser.add_argument('--latency-ms', type=number(0.0, MAX_EXTRA_LATENCY_MS, 'ms'),
                         default=0.0,
                         help='every case with this command latency (and 1 ms of jitter)')
+    parser.add_argument('--target-lag-periods', type=integer(*TARGET_LAG_RANGE_PERIODS),
+                        default=0, metavar='N',
+                        help='every case with the CPG targets of N states before (1: the '
+                        'pipelined sync loop)')
     parser.add_argument('--json', default=None, help='also write every result here')
     args = parser.parse_args(argv)
     flag, preset = ('--params', args.params) if args.params else ('--preset', args.preset)
@@ -374,6 +389,9 @@ def main(argv=None) -> int:
     if args.latency_ms:
         cases = [dataclasses.replace(c, latency_ms=c.latency_ms + args.latency_ms,
                                      jitter_ms=c.jitter_ms + 1.0)
+                 if c.group != 'thesis' else c for c in cases]
+    if args.target_lag_periods:
+        cases = [dataclasses.replace(c, target_lag_periods=args.target_lag_periods)
                  if c.group != 'thesis' else c for c in cases]
     start = time.time()
     results = []

@@ -414,12 +414,14 @@ def test_no_bag_runs_the_three_nodes_alone_and_reports_the_real_time_factor(tmp_
 @pytest.mark.parametrize('walk_args, timing', [
     (['--command-delay-periods', '2'], {'latency_s': 0.002}),
     (['--control-period', '0.002'], {'control_period_s': 0.002}),
-], ids=['2ms-latency', '2ms-period'])
+    (['--target-lag-periods', '1'], {'target_lag_periods': 1}),
+], ids=['2ms-latency', '2ms-period', 'pipelined'])
 def test_a_robot_timing_through_the_graph_equals_the_harness_with_it(ros_env, tmp_path,
                                                                     walk_args, timing):
-    """The simulator's command delay (sync mode) and control period give the same run as
-    gait_eval's --latency-ms and --control-period: the graph and the harness share the
-    command link (biped_sim.command_link) and the per-tick functions."""
+    """The simulator's command delay (sync mode), the control period and the controller's
+    target lag (the pipelined loop) give the same run as gait_eval's --latency-ms,
+    --control-period and --target-lag-periods: the graph and the harness share the command
+    link (biped_sim.command_link) and the per-tick functions."""
     from gait_tools.robot_timing import LoopTiming
     seconds = 3.0
     out = tmp_path / 'run'

@@ -64,6 +64,9 @@ def refused_in_process(capsys, argv):
     (['--control-period', '0.5'], ['--control-period', '[0.0005, 0.01] s']),
     (['--command-delay-periods', '-1'],
      ['--command-delay-periods', '-1 is out of range', '[0, 100]']),
+    (['--target-lag-periods', '11'], ['--target-lag-periods', '11 is out of range', '[0, 10]']),
+    (['--mode', 'realtime', '--target-lag-periods', '1'],
+     ['--target-lag-periods 1: sync mode only']),
     (['--speed', '0.9'], ['--speed 0.9 m/s out of range [0, ', 'the gait table']),
     (['--speed', '-0.1'], ['--speed', '-0.1 is out of range']),
     (['--speed-schedule', '0:0.1,x'], ["--speed-schedule entry 2 'x' is not 'T:V'"]),
@@ -154,7 +157,8 @@ def test_help_shows_usage_and_every_option(ros_env):
     assert result.stdout.startswith('usage: scripts/walk')
     for option in ('--terrain', '--slope-deg', '--transition-m', '--roughness', '--seed',
                    '--duration', '--preset', '--mode', '--control-period',
-                   '--command-delay-periods', '--out', '--no-report', '--no-video', '--no-bag'):
+                   '--command-delay-periods', '--target-lag-periods', '--out', '--no-report',
+                   '--no-video', '--no-bag'):
         assert option in result.stdout
     assert 'set -euo' not in result.stdout   # the script's source is not usage
 
@@ -171,7 +175,8 @@ def test_the_options_reach_the_shell_as_assignments():
     assert set(values) == {'terrain', 'slope_deg', 'transition_m', 'roughness', 'seed',
                            'duration', 'preset', 'preset_file', 'speed', 'speed_schedule',
                            'mode', 'control_period',
-                           'command_delay_periods', 'out', 'report', 'video', 'bag', 'composed'}
+                           'command_delay_periods', 'target_lag_periods', 'out', 'report', 'video',
+                           'bag', 'composed'}
     assert values['slope_deg'] == '-5.0' and values['roughness'] == '0.0'
     assert values['composed'] == '0'
     assert values['out'].startswith('/tmp/walk-options-test/')

@@ -16,6 +16,7 @@ import numpy as np
 
 from biped_sim.command_link import CommandLink
 from biped_sim.ground_contact import GROUND_MODELS, GroundContactParams
+from posture_controller.parameters import TARGET_LAG_RANGE_PERIODS
 
 _NS_PER_S = 1_000_000_000
 
@@ -23,7 +24,6 @@ _NS_PER_S = 1_000_000_000
 CONTROL_PERIOD_RANGE_S = (0.0005, 0.01)
 LATENCY_RANGE_S = (0.0, 0.05)
 JITTER_RANGE_S = (0.0, 0.05)
-TARGET_LAG_RANGE_PERIODS = (0, 10)
 MASS_SCALE_RANGE = (0.5, 2.0)
 IMU_NOISE_RANGE_RAD = (0.0, 0.2)
 GROUND_STIFFNESS_RANGE_N_PER_M = (1000.0, 1e6)
@@ -90,10 +90,11 @@ class LoopTiming:
     latency_s: from the state a command answers to the command acting on the motors.
     jitter_s: each command's latency is latency_s + U(0, jitter_s), drawn with `seed`.
     target_lag_periods: the controller answers the state of tick n with the CPG targets that
-        answered the state of tick n - target_lag_periods. In sync mode the controller pairs
-        a state with the targets of the same stamp (0); in realtime mode it takes the newest
-        targets it has, and those usually answer the previous state (1): cpg_node is still
-        computing the current one when the controller answers it.
+        answered the state of tick n - target_lag_periods (the first state's for the first
+        ones): posture_controller_node's parameter of the same name in sync mode (0 by
+        default: the targets of the same stamp; 1: the pipelined loop). In realtime mode it
+        takes the newest targets it has, and those usually answer the previous state (1):
+        cpg_node is still computing the current one when the controller answers it.
     """
 
     control_period_s: float | None = None

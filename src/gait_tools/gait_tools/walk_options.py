@@ -25,7 +25,7 @@ from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 
 from cpg_generator.speed import MAX_TABLE_SPEED_MPS, parse_schedule
 
-from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S
+from gait_tools.robot_timing import CONTROL_PERIOD_RANGE_S, TARGET_LAG_RANGE_PERIODS
 
 #: Size of the bag scripts/walk records, per second of sim time at the 1 ms control period
 #: (the loop's six topics one message each per tick, the five metrics-only ones with every 10th
@@ -111,6 +111,12 @@ def build_parser() -> argparse.ArgumentParser:
                         help='each command acts N control periods after the state it answers '
                         "(a robot's latency; in sync mode the run equals gait_eval "
                         '--latency-ms N * period) (default 0)')
+    parser.add_argument('--target-lag-periods', dest='target_lag_periods', metavar='N',
+                        type=integer(*TARGET_LAG_RANGE_PERIODS), default=0,
+                        help='sync mode: the controller answers each state with the CPG '
+                        'targets of the state N control periods before; 1 runs cpg_node and '
+                        'the controller side by side (two hops a tick instead of three; the '
+                        'run equals gait_eval --target-lag-periods N) (default 0)')
     parser.add_argument('--out', type=Path, default=None,
                         help='run folder (default runs/<date>-<time>); must not hold a bag/')
     parser.add_argument('--runs-dir', type=Path, default=Path('runs'), help=argparse.SUPPRESS)
@@ -196,6 +202,9 @@ def parse(argv: list[str]) -> dict:
         args.out = values['out'] = args.runs_dir / time.strftime('%Y%m%d-%H%M%S')
     del values['runs_dir']
     check_out(args.out, args.bag, args.duration)
+    if args.target_lag_periods and args.mode != 'sync':
+        raise ValueError(f'--target-lag-periods {args.target_lag_periods}: sync mode only '
+                         '(realtime mode answers with the newest targets)')
     if args.control_period is None and args.mode == 'realtime':
         args.control_period = values['control_period'] = REALTIME_CONTROL_PERIOD_S
     if args.control_period is not None:

@@ -109,6 +109,9 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
 )
 """Every parameter of the posture controller, in declaration order."""
 
+TARGET_LAG_RANGE_PERIODS = (0, 10)
+"""Range of `target_lag_periods` [control periods] (the node's and gait_eval's)."""
+
 NODE_SPECS: tuple[ParameterSpec, ...] = (
     ParameterSpec('joints', list, list(JOINT_NAMES), '',
                   'output order of /effort_controller/commands (joint names)', item=str),
@@ -119,6 +122,12 @@ NODE_SPECS: tuple[ParameterSpec, ...] = (
     ParameterSpec('sync_wait_timeout', float, 1.0, 's', 'sync mode: wait this long for '
                   'the rest of a tick before answering with the safe output (wall clock)',
                   0.001, 60.0),
+    ParameterSpec('target_lag_periods', int, 0, '', 'sync mode: answer the state of tick n '
+                  'with the CPG targets of the state of tick n - target_lag_periods (the '
+                  "first state's until there is one); 1 pipelines the loop: cpg_node and this "
+                  'node answer a state side by side, a tick is two hops instead of three '
+                  '(gait_eval --target-lag-periods computes the same run); realtime mode '
+                  'takes the newest targets', *TARGET_LAG_RANGE_PERIODS),
 )
 """posture_controller_node's own parameters (the control law's are PARAMETER_SPECS): pure,
 so the in-process harness (gait_tools.harness) leaves out exactly these without importing the

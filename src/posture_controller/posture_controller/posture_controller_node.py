@@ -9,7 +9,12 @@ Modes (parameter `mode`):
 - sync: the inputs of tick t (joint state, CPG targets, IMU, both foot wrenches) are paired
   by stamp; the command is computed when all five carry the same stamp. If they do not all
   arrive within `sync_wait_timeout` wall-clock seconds (e.g. the CPG node died), the safe
-  output answers the joint state, so the simulator keeps stepping.
+  output answers the joint state, so the simulator keeps stepping. With
+  `target_lag_periods` N > 0 the targets are those of the state N ticks before (the first
+  state's until there is one; node_support.sync): with 1, cpg_node computes the targets of
+  tick t while this node answers tick t with those of t - 1, so a tick is two hops (simulator
+  -> controller -> simulator) instead of three, and the run is still deterministic
+  (gait_eval --target-lag-periods 1 computes the same).
 - realtime: each joint state is answered with the newest other inputs; any of them older
   than `input_timeout` (sim time, from the stamps) gives the safe output.
 
@@ -83,7 +88,13 @@ class PostureControllerNode(Node):
         self._velocities = np.zeros(len(JOINT_NAMES))
         self._targets = np.zeros(len(CPG_JOINT_NAMES))
         self._command = Float64MultiArray()
-        self._pairing = StampPairing(INPUTS, primary='joint_states')
+        lag = node_values['target_lag_periods'] if self.mode == 'sync' else 0
+        if lag != node_values['target_lag_periods']:
+            self.get_logger().warning(
+                f"target_lag_periods={node_values['target_lag_periods']} is for sync mode; "
+                'realtime mode answers with the newest targets')
+        self._pairing = StampPairing(INPUTS, primary='joint_states', lagged=('targets',),
+                                     lag=lag)
         self._waiting_since = None
         self._last_state_ns = None
         self._answered_ns = None   # sync: the tick the newest command answered ...
@@ -104,7 +115,7 @@ class PostureControllerNode(Node):
         if self.mode == 'sync':
             self.create_timer(0.1, self._check_sync_wait)
         self.get_logger().info(
-            f'mode={self.mode} joints={self.joints} ' + ' '.join(
+            f'mode={self.mode} target_lag_periods={lag} joints={self.joints} ' + ' '.join(
                 f'{k}={v:g}' for k, v in self.controller.params.to_dict().items()))
 
     # -------------------------------------------------------------- parameters
