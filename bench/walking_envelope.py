@@ -370,7 +370,8 @@ def main(argv=None) -> int:
                         default=0, metavar='N',
                         help='every case with the CPG targets of N states before (1: the '
                         'pipelined sync loop)')
-    parser.add_argument('--json', default=None, help='also write every result here')
+    parser.add_argument('--json', default=None,
+                        help='also write every result here (rewritten as each run ends)')
     args = parser.parse_args(argv)
     flag, preset = ('--params', args.params) if args.params else ('--preset', args.preset)
     try:   # fail early on a bad name, file or value, as scripts/walk does
@@ -395,22 +396,29 @@ def main(argv=None) -> int:
                  if c.group != 'thesis' else c for c in cases]
     start = time.time()
     results = []
+    order = {case: k for k, case in enumerate(cases)}
     with multiprocessing.get_context('spawn').Pool(max(1, args.jobs)) as pool:
         for k, result in enumerate(pool.imap_unordered(run_case, cases), 1):
             results.append(result)
+            results.sort(key=lambda r: order[_case_of(r)])
+            if args.json:   # as they come: a run that stops early keeps what it measured
+                _write_json(args.json, results)
             print(f"\r[{k}/{len(cases)}] {time.time() - start:5.0f} s  "
                   f"{result['case']['group']}: {result['case']['label']:<28}", end='',
                   file=sys.stderr, flush=True)
     print('', file=sys.stderr)
-    order = {case: k for k, case in enumerate(cases)}
-    results.sort(key=lambda r: order[_case_of(r)])
     print(f'# Walking envelope of preset {preset!r} ({len(cases)} runs, '
           f'{time.time() - start:.0f} s wall on {args.jobs} processes)\n')
     print(report(results))
-    if args.json:
-        with open(args.json, 'w', encoding='utf-8') as stream:
-            json.dump(results, stream, indent=1)
     return 0
+
+
+def _write_json(path: str, results: list[dict]) -> None:
+    """Every result so far, in the cases' order (replaced whole: never half a file)."""
+    part = Path(path).with_name(Path(path).name + '.part')
+    with open(part, 'w', encoding='utf-8') as stream:
+        json.dump(results, stream, indent=1)
+    part.replace(path)
 
 
 if __name__ == '__main__':
