@@ -112,7 +112,8 @@ def build_parser() -> ArgumentParser:
                        metavar='MS', help='each latency plus U(0, MS) [ms], seeded by --seed (0)')
     robot.add_argument('--target-lag-periods', type=integer(*TARGET_LAG_RANGE_PERIODS),
                        default=0, metavar='N', help='the controller answers each state with '
-                       'the CPG targets of N control periods before; realtime mode: 1 (0)')
+                       'the CPG targets of N control periods before; realtime mode: 1; the '
+                       'same run as scripts/walk --target-lag-periods N (0)')
     robot.add_argument('--mass-scale', type=number(*MASS_SCALE_RANGE), default=1.0,
                        metavar='X', help="every link's mass and inertia times X (1)")
     robot.add_argument('--ground-stiffness', type=number(*GROUND_STIFFNESS_RANGE_N_PER_M, 'N/m'),
