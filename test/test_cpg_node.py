@@ -109,11 +109,14 @@ def test_realtime_mode_answers_a_burst_from_the_newest_state(spawn, ros_node):
     answers = [stamp_ns(m) for m in driver.targets[before:] if stamp_ns(m) > 0]
     assert answers == sorted(answers)
     assert len(answers) < burst // 2, f'{len(answers)} answers to a burst of {burst}'
+    # A backlog of sync mode's depth ends the burst with 100 states answered one by one; a
+    # run of a few tens happens without one whenever the publishing test is descheduled for a
+    # few ms (21 seen on 2 busy cores once /cpg/state went out with every 10th answer only).
     consecutive = longest = 0
     for a, b in zip(answers, answers[1:]):
         consecutive = consecutive + 1 if b - a == MS else 0
         longest = max(longest, consecutive)
-    assert longest < 20, f'{longest + 1} consecutive states answered one by one: a backlog'
+    assert longest < 50, f'{longest + 1} consecutive states answered one by one: a backlog'
 
 
 
