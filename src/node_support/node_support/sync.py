@@ -37,14 +37,13 @@ class StampPairing:
             raise ValueError(f'lag={lag}: must be >= 0')
         self.inputs = tuple(inputs)
         self.primary = primary
-        self.lagged = tuple(lagged) if lag else ()
         self._stamps = dict.fromkeys(self.inputs, -1)
         self._messages = dict.fromkeys(self.inputs)
         self._consumed_ns = -1
         # the last lag + 1 distinct primary stamps, oldest first: [0] is the one lagged
         # inputs pair with; a lagged input's newest messages by stamp
         self._primaries = collections.deque(maxlen=lag + 1)
-        self._recent = {name: collections.OrderedDict() for name in self.lagged}
+        self._recent = {name: collections.OrderedDict() for name in (lagged if lag else ())}
         self._keep = 2 * lag + 4
 
     def put(self, name: str, stamp: int, message) -> bool:
@@ -78,6 +77,8 @@ class StampPairing:
         tick = self._stamps[self.primary]
         if tick < 0 or tick == self._consumed_ns:
             return False
+        if not self._recent:   # every input with the primary's stamp (called per message)
+            return all(s == tick for s in self._stamps.values())
         return all(self._has(name) for name in self.inputs)
 
     def take(self) -> dict:
