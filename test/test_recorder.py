@@ -44,6 +44,35 @@ PUBLISHER = textwrap.dedent("""
 """)
 
 
+# Publishes /cpg/state every 50 ms, as a node does, until SIGINT; then says how many. A
+# best-effort subscriber (topic_echo's) matched on the publisher's side may not yet have
+# matched the publisher on its own: what is sent meanwhile never reaches it, so one burst
+# can be missed whole; a stream cannot.
+STREAMER = textwrap.dedent("""
+    import time
+    import rclpy
+    from cpg_msgs.msg import CpgState
+    from rclpy.qos import QoSProfile
+    from rclpy.signals import SignalHandlerOptions
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)   # SIGINT: KeyboardInterrupt
+    node = rclpy.create_node('bag_test_streamer')
+    cpg = node.create_publisher(CpgState, '/cpg/state', QoSProfile(depth=1000))
+    deadline = time.monotonic() + 20
+    while cpg.get_subscription_count() < 2 and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    n = 0
+    try:
+        while True:
+            c = CpgState(); c.model = 'matsuoka'; c.tonic_input = float(n)
+            cpg.publish(c)
+            n += 1
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        time.sleep(1.0)   # the recorder's acknowledgements of the last ones
+        print('published', n, flush=True)
+""")
+
+
 def start_recorder(spawn, bag, topics=("/cpg/state", "/joint_states")):
     topic_list = '[' + ','.join(topics) + ']'
     proc = spawn(['scripts/run', 'gait_tools', 'recorder_node', '--ros-args',
@@ -109,15 +138,18 @@ def test_bag_info_and_topic_echo(spawn, tmp_path, ros_env):
     recorder = start_recorder(spawn, bag)
     echo = spawn(['scripts/run', 'gait_tools', 'topic_echo', '/cpg/state', '--once',
                   '--timeout', '30'])
-    publisher = spawn([sys.executable, '-c', PUBLISHER, '20', '2'])
+    publisher = spawn([sys.executable, '-c', STREAMER])
     out, err = echo.communicate(timeout=60)
     assert echo.returncode == 0, err
     assert 'model: matsuoka' in out and 'tonic_input:' in out and out.rstrip().endswith('---')
-    publisher.communicate(timeout=60)
+    publisher.send_signal(signal.SIGINT)
+    said, _ = publisher.communicate(timeout=60)
+    assert said.split()[0] == 'published', said
+    published = int(said.split()[1])
     recorder.send_signal(signal.SIGINT)
     recorder.wait(timeout=20)
     info = subprocess.run(['scripts/run', 'gait_tools', 'bag_info', str(bag), '--json'],
                           env=ros_env, capture_output=True, text=True, timeout=60)
     assert info.returncode == 0, info.stderr
     summary = json.loads(info.stdout)
-    assert summary['topics']['/cpg/state']['count'] == 20
+    assert summary['topics']['/cpg/state']['count'] == published
