@@ -1,5 +1,6 @@
 """gait_search: the search runs end to end on a tiny budget, resumes, and writes a preset."""
 
+import dataclasses
 import json
 import math
 import re
@@ -20,7 +21,8 @@ from cpg_generator.rhythm import NotOscillating
 from gait_tools import gait_eval, gait_search
 from gait_tools.gait_search.preset_file import (SIGNIFICANT_DIGITS, history_path, preset_text,
                                                 rounded)
-from gait_tools.gait_search.scenarios import SCENARIOS, random_world
+from gait_tools.gait_search.scenarios import (JITTER_SEEDS, JITTERED_CORNERS, SCENARIOS,
+                                             random_world)
 from gait_tools.gait_search.scoring import (FALL_SCORE, SLOPE_RHYTHM_WEIGHT, SLOPE_SPEED_WEIGHT,
                                             rollout_score, slope_rhythm_term, slope_speed_term,
                                             trial_score)
@@ -426,6 +428,23 @@ def test_random_worlds_are_fixed_and_within_the_ranges():
         assert 0.5 <= world.model.friction <= 1.0 and world.model.imu_noise_rad <= 0.01
     assert len({random_world(k).timing for k in range(6)}) == 6
 
+
+def test_the_jittered_corners_differ_from_their_base_only_in_the_draw_of_the_jitter():
+    preset = load_preset('default')
+    for base in JITTERED_CORNERS:
+        distances = set()
+        for seed in JITTER_SEEDS:
+            scenario = SCENARIOS[f'{base}_j{seed}']
+            assert scenario.timing.seed == seed and scenario.timing.jitter_s > 0
+            assert dataclasses.replace(scenario, name=base,
+                                       timing=SCENARIOS[base].timing) == SCENARIOS[base]
+            assert f'jitter seed {seed}' in scenario.describe()
+        for seed in JITTER_SEEDS[:2]:   # the seed reaches the loop: other delays, another walk
+            scenario = SCENARIOS[f'{base}_j{seed}']
+            loop = ClosedLoop(preset, scenario.terrain, timing=scenario.timing,
+                              model=scenario.model)
+            distances.add(loop.run(1.0)['distance_m'])
+        assert len(distances) == 2
 
 
 def test_search_only_holds_the_other_parameters_at_the_presets_point(tmp_path):

@@ -41,6 +41,8 @@ class Scenario:
         if timing.latency_s or timing.jitter_s:
             parts.append(f'{timing.latency_s * 1e3:.3g} ms latency' + (
                 f' + U(0, {timing.jitter_s * 1e3:.3g}) ms jitter' if timing.jitter_s else ''))
+        if timing.jitter_s and timing.seed:
+            parts.append(f'jitter seed {timing.seed}')
         if timing.target_lag_periods:
             parts.append(f'CPG targets {timing.target_lag_periods} period late')
         if model.mass_scale != 1.0:
@@ -119,6 +121,21 @@ def actuated(scenario: Scenario, actuator_set: str) -> Scenario:
         scenario, name=f'{scenario.name}_{actuator_set}',
         timing=dataclasses.replace(scenario.timing, seed=ACTUATED_JITTER_SEED),
         model=dataclasses.replace(scenario.model, actuators=NAMED_SETS[actuator_set]))
+
+
+JITTERED_CORNERS = ('level_latency5', 'level_2ms_latency5', 'level_5ms_latency5')
+"""The robot corners whose outcome turns on the draw of the jitter: with 5 ms of latency and
+1 ms of jitter a run walks, steps in place or falls with the last bits of a value, so one run
+per corner says little. Each also exists as <name>_j<seed> for each of JITTER_SEEDS."""
+JITTER_SEEDS = (2, 3, 4, 5)
+"""Seeds of the jittered corners: bench/walking_envelope.py's robot cases draw with seed 0 and
+the actuated rollouts with ACTUATED_JITTER_SEED (1), so these stay apart from both."""
+
+
+def jittered(scenario: Scenario, seed: int) -> Scenario:
+    """`scenario` with its jitter drawn with `seed` (<name>_j<seed>)."""
+    return dataclasses.replace(scenario, name=f'{scenario.name}_j{seed}',
+                               timing=dataclasses.replace(scenario.timing, seed=seed))
 
 
 SPEED_STEPS = '0:0.10,8:0.20,16:0.25,24:0.15,32:0,40:0.05,48:0.15'
@@ -219,13 +236,16 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
 )}
 SCENARIOS.update({s.name: s for s in (actuated(SCENARIOS[base], name) for name in NAMED_SETS
                                       for base in ACTUATED_BASES)})
+SCENARIOS.update({s.name: s for s in (jittered(SCENARIOS[base], seed) for base in JITTERED_CORNERS
+                                      for seed in JITTER_SEEDS)})
 """Rollouts the objective can use (--scenarios). slope_down_up uses a 0.6 m downhill part so a
 short rollout reaches the uphill, slope_down_up_long 1.5 m (a rollout of 30 s reaches the V
 at another phase of the gait, with more speed), slope_down_up_40s 1 m for 40 s whatever the
 search's duration (a slow downhill walker reaches the V after 20-25 s); slope_down_up_60s and
 slope_down_up_2m_60s are the V runs of the thesis page and of bench/walking_envelope.py (1 and
 2 m, 60 s), slope_down_up_noisy_s<seed> a 1.5 m V with 0.002 rad of IMU noise at seeds the
-envelope does not use (its noisy V runs are held out).
+envelope does not use (its noisy V runs are held out). <corner>_j<seed>: JITTERED_CORNERS with
+the jitter drawn at other seeds (JITTER_SEEDS).
 The pushes come at different times so no phase of the gait is singled out."""
 
 DEFAULT_SCENARIOS = ('level', 'slope_down10', 'slope_up10', 'slope_down_up',
