@@ -22,7 +22,8 @@ phase):
 - ``cpg4``: the Matsuoka CPG of eq. 5.1-5.3 (preset ``thesis`` unless --preset), no
   feedback; outputs y_e - y_f of l_hip_pitch, l_knee, r_hip_pitch, r_knee. --tau,
   --tau-prime, --beta, --u, --w set tau_membrane, tau_adaptation, adaptation_gain,
-  tonic_input, w_extensor_flexor; --param sets any CPG parameter.
+  tonic_input, w_extensor_flexor; --param sets any CPG parameter. A preset with a gait table
+  (the default) runs its gait at its nominal speed, the table's row there.
 - ``van_der_pol``: eq. 4.24 from (x, x') = (1, 0); output x. Defaults Fig. 4.7: mu 1,
   rho^2 1, g^2 1.
 - ``vdp4``: the appendix A CPG (preset ``vdp_appendix_a`` unless --preset), no feedback;
@@ -69,6 +70,7 @@ from .factory import split_model_params
 from .matsuoka import MatsuokaCpg
 from .matsuoka_networks import MatsuokaNeuron, four_neuron_network, two_neuron_oscillator
 from .params import CPG_JOINT_NAMES, MODEL_MATSUOKA, MODEL_VAN_DER_POL, load_preset
+from .speed import nominal_cpg_values
 from .van_der_pol import VanDerPolCpg, VanDerPolOscillator
 
 NETWORKS = ('neuron', 'two_neuron', 'four_neuron_a', 'four_neuron_b', 'cpg4', 'van_der_pol',
@@ -165,7 +167,8 @@ def _parse_param(text: str) -> tuple[str, object]:
 
 
 def _cpg_values(network: str, settings: dict) -> dict:
-    values = dict(load_preset(settings['preset']))
+    # a preset with a gait table: its gait at its nominal speed (the table's row there)
+    values = nominal_cpg_values(load_preset(settings['preset']))
     for option, name in _CPG_OPTION_NAMES.items():
         if option in settings:
             values[name] = settings[option]

@@ -84,6 +84,20 @@ def test_cpg4_param_override_oscillates(capsys):
         180.0, abs=2)
 
 
+def test_a_preset_with_a_gait_table_runs_its_nominal_gait(capsys):
+    # the default's CPG values are a table by speed: the lab runs the row at its nominal speed
+    from cpg_generator.params import load_preset
+    from cpg_generator.speed import nominal_cpg_values
+    row = nominal_cpg_values(load_preset('default'))
+    nominal = run_json(capsys, '--network', 'cpg4', '--preset', 'default', '--duration', '10')
+    assert nominal['oscillating'] is True
+    # both time constants doubled halve the frequency (eq. 5.1-5.2 are time-scale invariant)
+    slower = run_json(capsys, '--network', 'cpg4', '--preset', 'default', '--duration', '10',
+                      '--param', f"tau_membrane={2 * row['tau_membrane']}",
+                      '--param', f"tau_adaptation={2 * row['tau_adaptation']}")
+    assert slower['frequency_hz'] == pytest.approx(nominal['frequency_hz'] / 2, rel=0.02)
+
+
 def test_single_output_networks(capsys):
     report = run_json(capsys, '--network', 'neuron', '--tau-prime', '2', '--duration', '30')
     assert report['oscillating'] is False and report['phase_lags_deg'] == {}
