@@ -28,8 +28,9 @@ Runs, on the preset (default: the 'default' preset that gait_eval and the nodes 
   one column per set. --robot-only runs just these.
 
 - (not with --quick) the 10 deg V with each controller term beyond the thesis that acts on a
-  slope off in turn (uphill flexion, heading hold, ground pitch adaptation, slope lean), all of
-  them off, and the hip position feedback K_hp at 1, 1.5, 2 and 4. --ablation-only runs just
+  slope off in turn (of uphill flexion, downhill knee flexion, heading hold, ground pitch
+  adaptation and slope lean, those the preset has on), all of them off, and the hip position
+  feedback K_hp at 1, 1.5, 2 and 4. --ablation-only runs just
   these.
 
 --latency-ms runs every case (the thesis preset's aside) with that command latency and 1 ms
@@ -225,13 +226,13 @@ HIP_FEEDBACK_GAINS = (1.0, 1.5, 2.0, 4.0)
 
 def ablation_cases(preset: str, duration_s: float = 60.0) -> list[Case]:
     """The 10 deg V (1 m down, then up) with each slope term off in turn, all of them off
-    (posture_controller.parameters.slope_term_ablations), and other hip position feedback
-    gains: what the slope result owes to what."""
+    (posture_controller.parameters.slope_term_ablations: those on in the preset), and other
+    hip position feedback gains: what the slope result owes to what."""
     def v_case(label, overrides):
         return Case('ablation', label, preset, duration_s, 'slope_down_up', 10.0, 1.0,
                     overrides=tuple(overrides))
     cases = [v_case('the preset as it is', ())]
-    for label, names in slope_term_ablations():
+    for label, names in slope_term_ablations(load_preset(preset)[CONTROLLER]):
         cases.append(v_case(label, ((CONTROLLER, n, 0.0) for n in names)))
     for gain in HIP_FEEDBACK_GAINS:
         cases.append(v_case(f'hip position feedback K_hp {gain:g}',

@@ -675,9 +675,9 @@ def v_sections(out: Path, preset_name: str, preset: Mapping, d: Durations,
 def ablation_table(preset: Mapping, d: Durations,
                    progress: Callable[[str], None]) -> tuple[str, str]:
     """The V with each slope term off in turn and all off (posture_controller.parameters.
-    slope_term_ablations): (a few words, an HTML table)."""
+    slope_term_ablations: those on in the preset): (a few words, an HTML table)."""
     rows = []
-    for label, names in slope_term_ablations():
+    for label, names in slope_term_ablations(preset[CONTROLLER]):
         progress(f'the V {label}')
         r = _walk(apply_overrides(preset, {CONTROLLER: {n: 0.0 for n in names}}), V_TERRAIN,
                   d.v)

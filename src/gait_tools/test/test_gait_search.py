@@ -32,6 +32,7 @@ from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, ap
                                           search_point_from_preset)
 from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, make_sampler, study_runs
 from gait_tools.harness import ClosedLoop, load_preset
+from posture_controller.parameters import SPECS_BY_NAME as CONTROLLER_SPECS
 
 # A point in the middle of every range (a CPG that oscillates).
 MIDDLE = {p.name: (math.sqrt(p.low * p.high) if p.log else 0.5 * (p.low + p.high))
@@ -413,7 +414,8 @@ def test_the_search_point_of_a_preset_maps_back_to_the_preset():
             expected = preset['cpg_node'].get(name, PARAMETER_SPECS[name].default)
             assert value == pytest.approx(expected, rel=1e-6), name
     for name, value in preset_overrides(point)['posture_controller_node'].items():
-        assert value == pytest.approx(preset['posture_controller_node'][name]), name
+        expected = preset['posture_controller_node'].get(name, CONTROLLER_SPECS[name].default)
+        assert value == pytest.approx(expected), name
 
 
 def test_random_worlds_are_fixed_and_within_the_ranges():

@@ -23,7 +23,7 @@ from .joints import (
 from .laws import (
     DOUBLE_SUPPORT_TRUNK_SHARE, ankle_joint_torque, ankle_trunk_torque, clamp, foot_pitch,
     heading_error, heading_hip_offsets, hip_pitch_torque, knee_torque, lateral_pd_torque,
-    saturate, uphill_flexion_targets,
+    saturate, slope_flexion_targets,
 )
 from .parameters import SPECS_BY_NAME, PostureControllerParams
 
@@ -140,8 +140,9 @@ class PostureController:
         not in the thesis), and with ``slope_lean_gain`` > 0 the trunk term holds the trunk
         at ``-slope_lean_gain * ground_pitch`` instead of upright (leaning into the slope).
       * on an upslope of the estimate, ``uphill_hip_flexion_gain`` and
-        ``uphill_knee_flexion_gain`` > 0 bend the hip and knee targets further
-        (:func:`posture_controller.laws.uphill_flexion_targets`; not in the thesis).
+        ``uphill_knee_flexion_gain`` > 0 bend the hip and knee targets further, and on a
+        downslope ``downhill_knee_flexion_gain`` > 0 the knee targets
+        (:func:`posture_controller.laws.slope_flexion_targets`; not in the thesis).
       * with ``heading_gain`` > 0 and a ``trunk_yaw``, opposite hip target offsets steer
         back to the yaw of the first step (:func:`posture_controller.laws.heading_hip_offsets`;
         not in the thesis).
@@ -321,14 +322,17 @@ class PostureController:
             foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
 
         # Hip and knee pitch: eq. 5.4-5.7 with the limits of section 5.5.5, the targets bent
-        # further on an upslope (uphill_*_flexion_gain) and the hips offset to hold the
-        # heading (heading_gain); with those gains 0, the CPG targets as they are.
-        l_hip, l_knee = uphill_flexion_targets(target[CPG_L_HIP], target[CPG_L_KNEE], ground,
-                                               p.uphill_hip_flexion_gain,
-                                               p.uphill_knee_flexion_gain)
-        r_hip, r_knee = uphill_flexion_targets(target[CPG_R_HIP], target[CPG_R_KNEE], ground,
-                                               p.uphill_hip_flexion_gain,
-                                               p.uphill_knee_flexion_gain)
+        # further on a slope (uphill_*_flexion_gain, downhill_knee_flexion_gain) and the
+        # hips offset to hold the heading (heading_gain); with those gains 0, the CPG
+        # targets as they are.
+        l_hip, l_knee = slope_flexion_targets(target[CPG_L_HIP], target[CPG_L_KNEE], ground,
+                                              p.uphill_hip_flexion_gain,
+                                              p.uphill_knee_flexion_gain,
+                                              p.downhill_knee_flexion_gain)
+        r_hip, r_knee = slope_flexion_targets(target[CPG_R_HIP], target[CPG_R_KNEE], ground,
+                                              p.uphill_hip_flexion_gain,
+                                              p.uphill_knee_flexion_gain,
+                                              p.downhill_knee_flexion_gain)
         if trunk_yaw is not None:
             if self._heading_reference is None:
                 self._heading_reference = trunk_yaw

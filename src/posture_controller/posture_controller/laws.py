@@ -45,8 +45,8 @@ This implementation can offset the target by an estimate of the ground pitch
 (``ground_pitch``, same sign as a foot pitch: > 0 toe down, i.e. downhill in the walking
 direction), which :class:`posture_controller.controller.GroundPitchEstimate` learns from
 the stance foot; with the estimate at 0 (its default, and on level ground) the target is
-eq. 5.11's. The same estimate can bend the legs more on an upslope
-(:func:`uphill_flexion_targets`).
+eq. 5.11's. The same estimate can bend the legs more on a slope
+(:func:`slope_flexion_targets`).
 """
 
 from __future__ import annotations
@@ -165,19 +165,31 @@ def ankle_trunk_torque(trunk_pitch: float, trunk_pitch_rate: float,
     return TRUNK_TERM_SIGN * (kp * (0.0 - trunk_pitch) + kd * (0.0 - trunk_pitch_rate))
 
 
-def uphill_flexion_targets(hip_target: float, knee_target: float, ground_pitch: float,
-                           hip_gain: float, knee_gain: float) -> tuple[float, float]:
-    """CPG hip and knee targets shifted towards flexion on an upslope (not in the thesis).
+def slope_flexion_targets(hip_target: float, knee_target: float, ground_pitch: float,
+                          uphill_hip_gain: float, uphill_knee_gain: float,
+                          downhill_knee_gain: float) -> tuple[float, float]:
+    """CPG hip and knee targets bent further on a slope (not in the thesis).
 
-    With ``uphill = max(0, -ground_pitch)`` (rad, > 0 when the ground rises in the walking
-    direction): ``(hip_target - hip_gain * uphill, knee_target + knee_gain * uphill)``. The
-    whole leg pattern moves forward and the knees bend more, so the swing foot clears the
-    rising ground and lands ahead, as people walk uphill with more hip and knee flexion.
-    Level ground and downslopes leave the targets unchanged; so do gains of 0 (the thesis:
-    the CPG targets as they are, eq. 5.6-5.7).
+    On an upslope, ``uphill = max(0, -ground_pitch)`` (rad, > 0 when the ground rises in the
+    walking direction): ``(hip_target - uphill_hip_gain * uphill, knee_target +
+    uphill_knee_gain * uphill)``. The whole leg pattern moves forward and the knees bend more,
+    so the swing foot clears the rising ground and lands ahead, as people walk uphill with
+    more hip and knee flexion.
+
+    On a downslope, ``downhill = max(0, ground_pitch)``: ``(hip_target, knee_target +
+    downhill_knee_gain * downhill)``. The knees bend more and the body walks lower, as people
+    walk downhill: the swing foot reaches the falling ground ahead instead of landing short,
+    so the robot walks down instead of stepping in place at the top (measured in gait_eval:
+    with 0, every searched gait descended the 10 deg slope at 0.04-0.05 m/s, 3 times slower
+    than its level speed).
+
+    Level ground leaves the targets unchanged; so do gains of 0 (the thesis: the CPG targets
+    as they are, eq. 5.6-5.7).
     """
-    uphill = -ground_pitch if ground_pitch < 0.0 else 0.0
-    return hip_target - hip_gain * uphill, knee_target + knee_gain * uphill
+    if ground_pitch < 0.0:
+        uphill = -ground_pitch
+        return hip_target - uphill_hip_gain * uphill, knee_target + uphill_knee_gain * uphill
+    return hip_target, knee_target + downhill_knee_gain * ground_pitch
 
 
 HEADING_ERROR_LIMIT: float = 0.5

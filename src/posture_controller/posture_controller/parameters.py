@@ -65,6 +65,10 @@ PARAMETER_SPECS: tuple[ParameterSpec, ...] = (
           'knee target moved towards flexion per rad of upslope in the ground-pitch '
           'estimate: target + gain * max(0, -ground_pitch); 0 keeps the CPG target '
           '(eq. 5.7)'),
+    _spec('downhill_knee_flexion_gain', 0.0, 'rad/rad', 0.0, 3.0,
+          'knee target moved towards flexion per rad of downslope in the ground-pitch '
+          'estimate: target + gain * max(0, ground_pitch); 0 keeps the CPG target '
+          '(eq. 5.7)'),
     # Heading hold (not in the thesis; 0 = off).
     _spec('heading_gain', 0.0, 'rad/rad', 0.0, 1.0,
           'hip pitch target offset per rad of heading error (trunk yaw minus the yaw '
@@ -138,6 +142,7 @@ SPECS_BY_NAME: Mapping[str, ParameterSpec] = {spec.name: spec for spec in PARAME
 
 SLOPE_TERMS: Mapping[str, tuple[str, ...]] = {
     'uphill flexion': ('uphill_hip_flexion_gain', 'uphill_knee_flexion_gain'),
+    'downhill knee flexion': ('downhill_knee_flexion_gain',),
     'heading hold': ('heading_gain',),
     'ground pitch adaptation': ('ground_pitch_adaptation',),
     'slope lean': ('slope_lean_gain',),
@@ -146,11 +151,17 @@ SLOPE_TERMS: Mapping[str, tuple[str, ...]] = {
 the thesis)."""
 
 
-def slope_term_ablations() -> list[tuple[str, tuple[str, ...]]]:
-    """(label, gains to set to 0) for each of SLOPE_TERMS off alone, then all of them off:
-    the runs that say what a slope result owes to each term."""
-    cases = [(f'without {term}', names) for term, names in SLOPE_TERMS.items()]
-    cases.append(('without all four', tuple(n for names in SLOPE_TERMS.values() for n in names)))
+def slope_term_ablations(values: Mapping[str, Any]) -> list[tuple[str, tuple[str, ...]]]:
+    """(label, gains to set to 0) for each of SLOPE_TERMS that is on in `values` (a preset's
+    controller parameters; a name it lacks has its default) off alone, then all of them off:
+    the runs that say what a slope result owes to each term. A term already off is left out."""
+    def on(names):
+        return any(float(values.get(n, SPECS_BY_NAME[n].default)) != 0.0 for n in names)
+    active = {term: names for term, names in SLOPE_TERMS.items() if on(names)}
+    cases = [(f'without {term}', names) for term, names in active.items()]
+    if len(active) > 1:
+        cases.append(('without all of them',
+                      tuple(n for names in active.values() for n in names)))
     return cases
 
 
@@ -198,6 +209,7 @@ class PostureControllerParams:
     slope_lean_gain: float = SPECS_BY_NAME['slope_lean_gain'].default
     uphill_hip_flexion_gain: float = SPECS_BY_NAME['uphill_hip_flexion_gain'].default
     uphill_knee_flexion_gain: float = SPECS_BY_NAME['uphill_knee_flexion_gain'].default
+    downhill_knee_flexion_gain: float = SPECS_BY_NAME['downhill_knee_flexion_gain'].default
     heading_gain: float = SPECS_BY_NAME['heading_gain'].default
     hip_roll_kp: float = SPECS_BY_NAME['hip_roll_kp'].default
     hip_roll_kd: float = SPECS_BY_NAME['hip_roll_kd'].default

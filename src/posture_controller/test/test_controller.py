@@ -384,6 +384,22 @@ def test_uphill_flexion_gains_bend_the_legs_once_an_upslope_is_learnt():
         assert after[INDEX[f'{leg}_knee']] == pytest.approx(params.knee_kp * 0.4)
 
 
+def test_downhill_knee_flexion_gain_bends_the_knees_once_a_downslope_is_learnt():
+    params = PostureControllerParams(ground_pitch_adaptation=1.0, uphill_hip_flexion_gain=1.0,
+                                     downhill_knee_flexion_gain=1.5, hip_kp=20.0, knee_kp=10.0)
+    controller = PostureController(params)
+    q = np.zeros(10)
+    q[INDEX['l_ankle_pitch']] = 0.2                   # left foot flat on a downslope
+    for _ in range(100):
+        controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, SWING_N)
+    after = controller.compute(q, np.zeros(10), np.zeros(4), 0.0, 0.0, STANCE_N, STANCE_N)
+    assert controller.ground_pitch == pytest.approx(0.2)
+    # the hips keep the CPG target 0 (the uphill gain does not act downhill); knees +0.3
+    for leg in ('l', 'r'):
+        assert after[INDEX[f'{leg}_hip_pitch']] == pytest.approx(0.0)
+        assert after[INDEX[f'{leg}_knee']] == pytest.approx(params.knee_kp * 0.3)
+
+
 def test_heading_gain_steers_back_to_the_first_yaw():
     params = PostureControllerParams(heading_gain=0.5, hip_kp=20.0, hip_kd=0.0)
     controller = PostureController(params)

@@ -112,14 +112,16 @@ def test_saturate_and_clamp():
     assert laws.clamp(0.4, 0.0, 0.8) == 0.4
 
 
-def test_uphill_flexion_bends_hip_and_knee_only_on_an_upslope():
+def test_slope_flexion_bends_hip_and_knee_uphill_and_the_knee_downhill():
     # 0.2 rad upslope (ground_pitch < 0: toe up): hip 0.1 -> 0.1 - 1.0 * 0.2, knee 0.3 + 1.5 * 0.2
-    assert laws.uphill_flexion_targets(0.1, 0.3, -0.2, 1.0, 1.5) == pytest.approx((-0.1, 0.6))
-    # level ground and downslopes leave the CPG targets alone
-    assert laws.uphill_flexion_targets(0.1, 0.3, 0.0, 1.0, 1.5) == (0.1, 0.3)
-    assert laws.uphill_flexion_targets(0.1, 0.3, 0.2, 1.0, 1.5) == (0.1, 0.3)
+    assert laws.slope_flexion_targets(0.1, 0.3, -0.2, 1.0, 1.5, 2.0) == pytest.approx((-0.1, 0.6))
+    # 0.2 rad downslope: the hip as it is, knee 0.3 + 2.0 * 0.2; the uphill gains do nothing
+    assert laws.slope_flexion_targets(0.1, 0.3, 0.2, 1.0, 1.5, 2.0) == pytest.approx((0.1, 0.7))
+    assert laws.slope_flexion_targets(0.1, 0.3, 0.2, 1.0, 1.5, 0.0) == (0.1, 0.3)
+    # level ground leaves the CPG targets alone
+    assert laws.slope_flexion_targets(0.1, 0.3, 0.0, 1.0, 1.5, 2.0) == (0.1, 0.3)
     # gains of 0 are the thesis
-    assert laws.uphill_flexion_targets(0.1, 0.3, -0.2, 0.0, 0.0) == (0.1, 0.3)
+    assert laws.slope_flexion_targets(0.1, 0.3, -0.2, 0.0, 0.0, 0.0) == (0.1, 0.3)
 
 
 def test_heading_error_wraps_and_is_clamped():

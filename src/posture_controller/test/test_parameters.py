@@ -130,3 +130,20 @@ def test_set_parameter_updates_torque_limits_and_stance_thresholds():
     controller.set_parameter('stance_threshold_on', 30.0)
     controller.compute([0.0] * 10, [0.0] * 10, [0.0] * 4, 0.0, 0.0, 20.0, 40.0)
     assert (controller.left_in_stance, controller.right_in_stance) == (False, True)
+
+
+def test_slope_term_ablations_turn_off_each_term_that_is_on_then_all_of_them():
+    from posture_controller.parameters import SLOPE_TERMS, slope_term_ablations
+    every = {n: 0.5 for names in SLOPE_TERMS.values() for n in names}
+    cases = slope_term_ablations(every)
+    assert [label for label, _ in cases] == (
+        [f'without {term}' for term in SLOPE_TERMS] + ['without all of them'])
+    assert set(cases[-1][1]) == set(every)
+    # a term already off (0, or absent with its default 0) has no run of its own
+    two = {'heading_gain': 0.3, 'slope_lean_gain': 0.1, 'uphill_knee_flexion_gain': 0.0}
+    assert slope_term_ablations(two) == [
+        ('without heading hold', ('heading_gain',)), ('without slope lean', ('slope_lean_gain',)),
+        ('without all of them', ('heading_gain', 'slope_lean_gain'))]
+    assert slope_term_ablations({'heading_gain': 0.3}) == [
+        ('without heading hold', ('heading_gain',))]
+    assert slope_term_ablations({}) == []

@@ -15,9 +15,10 @@ from cpg_generator.params import PARAMETER_SPECS
 from cpg_generator.speed import (MAX_TABLE_SPEED_MPS, STAND_COLUMNS, TABLE_COLUMNS, TABLE_PREFIX,
                                  nominal_values, table_from_values)
 from cpg_generator.rhythm import extensor_flexor_bounds, matsuoka_for_rhythm, rhythm_of
+from posture_controller.parameters import SPECS_BY_NAME as CONTROLLER_SPECS
 
 
-SEARCH_SPACE_VERSION = 14
+SEARCH_SPACE_VERSION = 15
 """Bumped when the searched numbers or the objective change (scores of two versions do not
 compare). v8: rollouts under a real robot's timing and model error, the worse ones weighted
 (trial_score), target speed 0.15 m/s. v9: the lateral PD gains searched too, and lower sagittal
@@ -28,7 +29,8 @@ the 10 deg V, a CPG slower on the upslope than on the downslope scores (thesis F
 faster one or one that never reaches the upslope does not (slope_rhythm_term). v13: the
 low-pass on the fed-back joint velocities searched (feedback_velocity_time_constant). v14: on
 the V, a climb slower than the descent scores too (thesis Fig. 5.17, slope_speed_term), and
-uphill_hip_flexion_gain reaches 3 (the controller's own range)."""
+uphill_hip_flexion_gain reaches 3 (the controller's own range). v15: the knees bend more on a
+downslope too (downhill_knee_flexion_gain)."""
 
 CPG = 'cpg_node'
 CONTROLLER = 'posture_controller_node'
@@ -139,7 +141,7 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
                     'upslope with the trunk upright. Added in search space v5.'),
     SearchParameter('uphill_hip_flexion_gain', 0.0, 3.0, False,
                     'hip target shift towards flexion per rad of upslope in the ground-pitch '
-                    'estimate (posture_controller.laws.uphill_flexion_targets); 0 is the '
+                    'estimate (posture_controller.laws.slope_flexion_targets); 0 is the '
                     'thesis. Every v4/v5 trial stepped in place at the foot of the 10 deg '
                     'upslope; by hand, 1 rad/rad (with the knee gain 1) climbed it at 0.09 m/s. '
                     'Added in search space v6; up to 2 until v13. Measured by hand on a v14 '
@@ -149,6 +151,14 @@ SEARCH_SPACE: tuple[SearchParameter, ...] = (
     SearchParameter('uphill_knee_flexion_gain', 0.0, 3.0, False,
                     'knee target shift towards flexion per rad of upslope (see the hip gain); '
                     '0 is the thesis. Added in search space v6.'),
+    SearchParameter('downhill_knee_flexion_gain', 0.0, 2.0, False,
+                    'knee target shift towards flexion per rad of downslope in the ground-pitch '
+                    'estimate; 0 is the thesis. With 0, every searched gait walked down the '
+                    '10 deg slope at 0.04-0.05 m/s (a third of its level speed) and stepped in '
+                    'place at its top in most noisy runs, so no climb could be slower than '
+                    'the descent without nearly stalling. By hand on the v14 default: 1 '
+                    'rad/rad descended at 0.08-0.10 m/s, 2 fell on the downslope. Added in '
+                    'search space v15.'),
     SearchParameter('heading_gain', 0.0, 0.5, False,
                     'hip target offsets per rad of heading error (posture_controller.laws'
                     '.heading_hip_offsets); 0 lets the heading drift, as in the thesis. A v6 '
@@ -173,6 +183,7 @@ _CPG_DIRECT = ('adaptation_gain', 'w_hip_knee', 'w_left_right', 'output_offset_h
                'feedback_velocity_time_constant')
 _CONTROLLER_DIRECT = ('ankle_trunk_kp', 'ankle_trunk_kd', 'ground_pitch_adaptation',
                       'slope_lean_gain', 'uphill_hip_flexion_gain', 'uphill_knee_flexion_gain',
+                      'downhill_knee_flexion_gain',
                       'heading_gain')
 PD_JOINTS = {'hip': 'l_hip_pitch', 'knee': 'l_knee', 'ankle': 'l_ankle_pitch',
              'hip_roll': 'l_hip_roll', 'ankle_roll': 'l_ankle_roll'}
@@ -287,9 +298,8 @@ def search_point_from_preset(preset: Mapping[str, Mapping[str, Any]]) -> dict[st
     point['cpg_frequency_hz'] = rhythm['frequency_hz']
     point['hip_amplitude_rad'] = rhythm['hip_amplitude_rad']
     point['knee_amplitude_rad'] = rhythm['knee_amplitude_rad']
-    for name in _CONTROLLER_DIRECT:
-        if name in controller:
-            point[name] = float(controller[name])
+    for name in _CONTROLLER_DIRECT:   # a key the preset lacks: the controller's default
+        point[name] = float(controller.get(name, CONTROLLER_SPECS[name].default))
     point.update(pd_point(controller))
     return {p.name: min(max(point[p.name], p.low), p.high) for p in SEARCH_SPACE
             if p.name in point}
