@@ -9,6 +9,8 @@
 #     limits).
 # Its speed table (gait_table below): gait_search --model gait_table; its row at 0.149 m/s is the
 #     gait above.
+# Its slope terms (posture_controller_node, below): searched again later, so that on the 10 deg V
+#     the CPG and the walk slow on the upslope (thesis Fig. 5.17/5.18).
 # The command, the rollouts it was scored on and the search runs behind it: default.history.txt.
 
 cpg_node:
@@ -59,8 +61,12 @@ posture_controller_node:
     hip_roll_kd: 0.4794                  # [N m s/rad] derived: 2 zeta I w, zeta = hip_roll_damping_ratio; base 1.0
     ankle_roll_kp: 6.877                 # [N m/rad] derived: I w^2, w = ankle_roll_bandwidth (pd_gains); base 200.0
     ankle_roll_kd: 0.0538                # [N m s/rad] derived: 2 zeta I w, zeta = ankle_roll_damping_ratio; base 2.0
-    ground_pitch_adaptation: 0.163       # [1 (per step)] searched [0, 1]; not in base
-    slope_lean_gain: 0.1407              # [rad/rad] searched [0, 1.5]; not in base
-    uphill_hip_flexion_gain: 1.952       # [rad/rad] searched [0, 2]; not in base
-    uphill_knee_flexion_gain: 1.65       # [rad/rad] searched [0, 3]; not in base
+    # The slope terms: searched again (study v15slope, search space v15; default.history.txt,
+    # third part), the rest held: rt12's values were 0.163, 0.1407, 1.952, 1.65 and no
+    # downhill term.
+    ground_pitch_adaptation: 0.1509      # [1 (per step)] searched [0, 1]; not in base
+    slope_lean_gain: 0.08575             # [rad/rad] searched [0, 1.5]; not in base
+    uphill_hip_flexion_gain: 2.399       # [rad/rad] searched [0, 3]; not in base
+    uphill_knee_flexion_gain: 1.225      # [rad/rad] searched [0, 3]; not in base
+    downhill_knee_flexion_gain: 1.144    # [rad/rad] searched [0, 2]; not in base
     heading_gain: 0.3613                 # [rad/rad] searched [0, 0.5]; not in base

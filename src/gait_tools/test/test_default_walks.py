@@ -1,8 +1,8 @@
 """The default preset walks: 10 s of level ground in the in-process closed loop (gait_eval's core).
 
-The README ("Does it walk?") documents, for 60 s of level ground: no fall, 0.149 m/s, stride
-CV 0.004, CPG 2.06 Hz, touchdowns 4.11 Hz (locked 2:1). A 10 s run from standstill gives
-0.142 m/s, stride CV 0.008, CPG 2.08 Hz. The bands below are what "walks" means, not those
+The README ("Does it walk?") documents, for 60 s of level ground: no fall, 0.145 m/s, stride
+CV 0.004, CPG 2.02 Hz, touchdowns 4.04 Hz (locked 2:1). A 10 s run from standstill gives
+0.138 m/s, stride CV 0.009, CPG 2.05 Hz. The bands below are what "walks" means, not those
 digits: a changed but walking gait passes, a robot that falls, stands, steps in place, shuffles
 or limps does not.
 

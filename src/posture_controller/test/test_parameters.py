@@ -16,6 +16,7 @@ from posture_controller import (  # noqa: E402
     PARAMETER_SPECS, SPECS_BY_NAME, PostureController, PostureControllerParams,
     validate_parameter,
 )
+from posture_controller.parameters import SLOPE_TERMS, slope_term_ablations  # noqa: E402
 
 TABLE_5_3 = {
     'hip_kp': 300.0, 'hip_kd': 10.0, 'knee_kp': 20.0, 'knee_kd': 0.5,
@@ -133,7 +134,6 @@ def test_set_parameter_updates_torque_limits_and_stance_thresholds():
 
 
 def test_slope_term_ablations_turn_off_each_term_that_is_on_then_all_of_them():
-    from posture_controller.parameters import SLOPE_TERMS, slope_term_ablations
     every = {n: 0.5 for names in SLOPE_TERMS.values() for n in names}
     cases = slope_term_ablations(every)
     assert [label for label, _ in cases] == (
