@@ -497,6 +497,10 @@ def test_a_controller_only_search_runs_and_writes_the_warm_start_presets_cpg_as_
         trial.params['uphill_hip_flexion_gain'])
     hip_kp = next(line for line in out.read_text().splitlines() if 'hip_kp:' in line)
     assert 'derived: I w^2, w = hip_bandwidth' in hip_kp, hip_kp
+    # the header says whose CPG it is (the warm-start preset's, not the base's)
+    header = ' '.join(line.lstrip('# ').strip() for line in out.read_text().splitlines()
+                      if line.startswith('#'))
+    assert "its cpg_node section replaced by the warm-start preset's (default)" in header, header
 
 
 def test_cmaes_starts_its_local_search_at_the_warm_start_point(tmp_path):

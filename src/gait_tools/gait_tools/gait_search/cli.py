@@ -145,6 +145,14 @@ def _settle_settings(args, scenarios: list[str] | None, stored: Mapping[str, Any
     return settings, conflicts
 
 
+
+def _held_cpg_words(runs) -> str:
+    """For a controller-only study's preset: whose cpg_node section its trials ran."""
+    source = next((run['warm_start_preset'] for run in runs if run.get('warm_start_preset')),
+                  None)
+    return (", its cpg_node section replaced by the warm-start preset's"
+            + (f' ({source})' if source else '') + ', held as it is')
+
 def main(argv=None) -> int:
     """Entry point of the gait_search CLI."""
     parser = build_parser()
@@ -324,8 +332,9 @@ def main(argv=None) -> int:
             f'  {command}',
             'A ROS 2 params file for cpg_node and posture_controller_node (--ros-args '
             f'--params-file {name}) and gait_eval (--params {name}).',
-            f'Base preset {args.base}: values marked searched, derived or fixed were set by the '
-            'search, the others are the base\'s. Floats rounded to '
+            f'Base preset {args.base}{_held_cpg_words(runs) if fixed_cpg is not None else ""}: '
+            'values marked searched, derived or fixed were set by the search, the others are '
+            'the base\'s. Floats rounded to '
             f'{SIGNIFICANT_DIGITS} significant digits, units in brackets.',
             isolated_cpg_line(space, best.params, base),
             f'The rollouts it was scored on and the search runs behind it: '
