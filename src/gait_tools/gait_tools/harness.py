@@ -300,7 +300,8 @@ class ClosedLoop:
         for n in range(ticks + 1):
             t_ns = sim.time_ns
             # cpg_node
-            dt = 0.0 if last_ns is None else (t_ns - last_ns) * 1e-9
+            dt_ns = 0 if last_ns is None else t_ns - last_ns
+            dt = dt_ns * 1e-9
             last_ns = t_ns
             cpg_tick(cpg, dt, positions[_CPG_INDEX], velocities[_CPG_INDEX], left[2], right[2],
                      feet, speed, t_ns)
@@ -317,7 +318,7 @@ class ClosedLoop:
                 pitch += imu_noise * noise.standard_normal()
                 pitch_rate += imu_noise * noise.standard_normal()
             torques = controller.compute(positions, velocities, targets, pitch, pitch_rate,
-                                         left[2], right[2], yaw)
+                                         left[2], right[2], yaw, dt_ns)
             link.send(t_ns, torques)
             times[n] = t_ns / 1e9
             trunk_x[n] = sim.trunk_position[0]

@@ -39,10 +39,14 @@ GROUND_PITCH_LIMIT: float = 0.5
 """Bound of the ground-pitch estimate (rad, about 29 deg: the simulator's steepest slope is
 30 deg). A foot tipped further than this is not standing on ground of that slope."""
 
-GROUND_PITCH_MIN_PHASE_STEPS: int = 50
-"""Single-support phases shorter than this many control steps (50 ms at the 1 kHz control
-rate) do not update the ground-pitch estimate: they are a foot bouncing at touch-down, not
-a foot standing on the ground (measured: such phases last 2-10 steps)."""
+GROUND_PITCH_MIN_PHASE_NS: int = 50_000_000
+"""Single-support phases shorter than this (50 ms, in the states' own time) do not update the
+ground-pitch estimate: they are a foot bouncing at touch-down, not a foot standing on the
+ground (measured at 1 kHz: such phases last 2-10 ms)."""
+
+DEFAULT_STEP_NS: int = 1_000_000
+"""The time between two states that :meth:`PostureController.compute` assumes when its caller
+gives none (the thesis' 1 kHz loop, T_s = 1 ms)."""
 
 
 class GroundPitchEstimate:
@@ -53,9 +57,11 @@ class GroundPitchEstimate:
     is the ground's slope along the walking direction, give or take the rocking on heel and
     toe. :meth:`update` averages it over each single-support phase; when the phase ends
     (the other foot lands, or the foot lifts) the estimate moves ``adaptation`` of the way
-    to that mean, and is clamped to +-``GROUND_PITCH_LIMIT``. Needs only what a real robot
+    to that mean, and is clamped to +-``GROUND_PITCH_LIMIT`` (a phase shorter than
+    ``GROUND_PITCH_MIN_PHASE_NS`` is a bounce and leaves it). Needs only what a real robot
     measures (IMU pitch, joint encoders, foot force sensors); no terrain map. Per step, not
-    per second, so the rate of the control loop does not matter.
+    per second, and the phases are timed by the states' own clock, so the rate of the control
+    loop does not matter.
     """
 
     def __init__(self, adaptation: float = 0.0) -> None:
@@ -65,6 +71,7 @@ class GroundPitchEstimate:
         self._leg = 0  # stance leg of the open phase: -1 left, +1 right, 0 none
         self._sum = 0.0
         self._count = 0
+        self._length_ns = 0  # the open phase's time so far
 
     def reset(self) -> None:
         """Back to level ground, no phase open."""
@@ -72,26 +79,30 @@ class GroundPitchEstimate:
         self._leg = 0
         self._sum = 0.0
         self._count = 0
+        self._length_ns = 0
 
     def update(self, left_stance: bool, right_stance: bool,
-               left_pitch: float, right_pitch: float) -> float:
-        """One control step: the stance states and both feet's world pitch (rad)."""
+               left_pitch: float, right_pitch: float, dt_ns: int = DEFAULT_STEP_NS) -> float:
+        """One control step: the stance states, both feet's world pitch (rad) and the time
+        since the previous step (ns)."""
         leg = 0
         if left_stance != right_stance:
             leg = -1 if left_stance else 1
         if leg != self._leg:
-            if self._count >= GROUND_PITCH_MIN_PHASE_STEPS:
+            if self._count and self._length_ns >= GROUND_PITCH_MIN_PHASE_NS:
                 mean = self._sum / self._count
                 self.value = clamp(self.value + self.adaptation * (mean - self.value),
                                    -GROUND_PITCH_LIMIT, GROUND_PITCH_LIMIT)
             self._leg = leg
             self._sum = 0.0
             self._count = 0
+            self._length_ns = 0
         if leg:
             pitch = left_pitch if leg < 0 else right_pitch
             if math.isfinite(pitch):
                 self._sum += pitch
                 self._count += 1
+                self._length_ns += max(0, int(dt_ns))
         return self.value
 
 
@@ -277,7 +288,7 @@ class PostureController:
                 cpg_targets: Sequence[float] | np.ndarray,
                 trunk_pitch: float, trunk_pitch_rate: float,
                 left_normal_force: float, right_normal_force: float,
-                trunk_yaw: float | None = None) -> np.ndarray:
+                trunk_yaw: float | None = None, dt_ns: int = DEFAULT_STEP_NS) -> np.ndarray:
         """Joint torques (N m, shape (10,), ``JOINT_NAMES`` order) for one control step.
 
         ``positions`` (rad) and ``velocities`` (rad/s): 10 values in ``JOINT_NAMES`` order.
@@ -286,7 +297,9 @@ class PostureController:
         :mod:`posture_controller.orientation`. ``*_normal_force`` (N, > 0 pushing the foot
         up) feed the stance detectors. ``trunk_yaw`` (rad, > 0 turned left, see
         :func:`posture_controller.orientation.trunk_yaw_from_quaternion`) feeds the heading
-        term; None (no heading known) leaves it out. Raises ValueError for wrong array
+        term; None (no heading known) leaves it out. ``dt_ns``: the time from the previous
+        state given to compute to this one (ns, from the states' stamps; 0 for the first),
+        which times the ground-pitch estimate's phases. Raises ValueError for wrong array
         lengths.
         """
         q = _as_float_list(positions, _N_JOINTS, 'positions')
@@ -319,7 +332,7 @@ class PostureController:
         ground = self._ground.update(
             left_stance, right_stance,
             foot_pitch(trunk_pitch, q[L_HIP_PITCH], q[L_KNEE], q[L_ANKLE_PITCH]),
-            foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]))
+            foot_pitch(trunk_pitch, q[R_HIP_PITCH], q[R_KNEE], q[R_ANKLE_PITCH]), dt_ns)
 
         # Hip and knee pitch: eq. 5.4-5.7 with the limits of section 5.5.5, the targets bent
         # further on a slope (uphill_*_flexion_gain, downhill_knee_flexion_gain) and the

@@ -97,6 +97,7 @@ class PostureControllerNode(Node):
                                      lag=lag)
         self._waiting_since = None
         self._last_state_ns = None
+        self._computed_ns = None   # the stamp of the newest state given to the controller
         self._answered_ns = None   # sync: the tick the newest command answered ...
         self._answered_at = 0.0    # ... and when it was sent (wall clock)
         self._log = ThrottledLog(self.get_logger())
@@ -253,9 +254,14 @@ class PostureControllerNode(Node):
         if problem:
             self._reject('wrench', problem)
             return
+        # the time since the previous state computed (as the harness: 0 for the first)
+        tick = stamp_ns(joint_state.header.stamp)
+        dt_ns = 0 if self._computed_ns is None else max(0, tick - self._computed_ns)
+        self._computed_ns = tick
         torques = self.controller.compute(
             self._positions, self._velocities, self._targets, pitch, pitch_rate,
-            inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z, yaw)
+            inputs['left_wrench'].wrench.force.z, inputs['right_wrench'].wrench.force.z, yaw,
+            dt_ns)
         if self.controller.last_fault:
             self._log.warning('fault', f'{self.controller.last_fault}')
         self._publish_torques(torques)

@@ -279,11 +279,25 @@ def test_reset_clears_stance_and_fault():
 
 # ----------------------------------------------------------------- ground-pitch estimate
 
-def single_support(estimate, steps, pitch, leg='left'):
+def single_support(estimate, steps, pitch, leg='left', **step):
     """`steps` control steps of single support on `leg` with that foot at `pitch`."""
     for _ in range(steps):
         estimate.update(leg == 'left', leg == 'right',
-                        pitch if leg == 'left' else 0.0, pitch if leg == 'right' else 0.0)
+                        pitch if leg == 'left' else 0.0, pitch if leg == 'right' else 0.0,
+                        **step)
+
+
+def test_ground_estimate_times_its_phases_so_the_control_period_does_not_matter():
+    from posture_controller.controller import GROUND_PITCH_MIN_PHASE_NS, GroundPitchEstimate
+    for period_ns in (1_000_000, 2_000_000, 5_000_000):
+        steps = GROUND_PITCH_MIN_PHASE_NS // period_ns   # 50, 25, 10 steps: 50 ms each
+        short, full = GroundPitchEstimate(adaptation=1.0), GroundPitchEstimate(adaptation=1.0)
+        single_support(short, steps - 1, 0.2, 'left', dt_ns=period_ns)
+        single_support(full, steps, 0.2, 'left', dt_ns=period_ns)
+        for estimate in (short, full):
+            estimate.update(True, True, 0.0, 0.0, dt_ns=period_ns)
+        assert short.value == 0.0, period_ns           # 49 ms: a bounce
+        assert full.value == pytest.approx(0.2), period_ns
 
 
 def test_ground_estimate_moves_by_the_adaptation_share_at_the_end_of_each_phase():
@@ -299,8 +313,9 @@ def test_ground_estimate_moves_by_the_adaptation_share_at_the_end_of_each_phase(
 
 def test_ground_estimate_ignores_bounces_and_is_bounded():
     from posture_controller.controller import (
-        GROUND_PITCH_LIMIT, GROUND_PITCH_MIN_PHASE_STEPS, GroundPitchEstimate,
+        DEFAULT_STEP_NS, GROUND_PITCH_LIMIT, GROUND_PITCH_MIN_PHASE_NS, GroundPitchEstimate,
     )
+    GROUND_PITCH_MIN_PHASE_STEPS = GROUND_PITCH_MIN_PHASE_NS // DEFAULT_STEP_NS
     estimate = GroundPitchEstimate(adaptation=1.0)
     single_support(estimate, GROUND_PITCH_MIN_PHASE_STEPS - 1, 0.3, 'left')
     estimate.update(True, True, 0.0, 0.0)
