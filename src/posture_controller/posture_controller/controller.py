@@ -66,20 +66,16 @@ class GroundPitchEstimate:
 
     def __init__(self, adaptation: float = 0.0) -> None:
         self.adaptation = adaptation
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to level ground, no phase open."""
         self.value = 0.0
         """Current estimate (rad, > 0 toe down: the ground falls in the walking direction)."""
         self._leg = 0  # stance leg of the open phase: -1 left, +1 right, 0 none
         self._sum = 0.0
         self._count = 0
         self._length_ns = 0  # the open phase's time so far
-
-    def reset(self) -> None:
-        """Back to level ground, no phase open."""
-        self.value = 0.0
-        self._leg = 0
-        self._sum = 0.0
-        self._count = 0
-        self._length_ns = 0
 
     def update(self, left_stance: bool, right_stance: bool,
                left_pitch: float, right_pitch: float, dt_ns: int = DEFAULT_STEP_NS) -> float:
@@ -89,7 +85,7 @@ class GroundPitchEstimate:
         if left_stance != right_stance:
             leg = -1 if left_stance else 1
         if leg != self._leg:
-            if self._count and self._length_ns >= GROUND_PITCH_MIN_PHASE_NS:
+            if self._length_ns >= GROUND_PITCH_MIN_PHASE_NS:   # so _count > 0 too
                 mean = self._sum / self._count
                 self.value = clamp(self.value + self.adaptation * (mean - self.value),
                                    -GROUND_PITCH_LIMIT, GROUND_PITCH_LIMIT)
@@ -298,9 +294,9 @@ class PostureController:
         up) feed the stance detectors. ``trunk_yaw`` (rad, > 0 turned left, see
         :func:`posture_controller.orientation.trunk_yaw_from_quaternion`) feeds the heading
         term; None (no heading known) leaves it out. ``dt_ns``: the time from the previous
-        state given to compute to this one (ns, from the states' stamps; 0 for the first),
-        which times the ground-pitch estimate's phases. Raises ValueError for wrong array
-        lengths.
+        state given to compute to this one (ns, from the states' stamps; 0 for the first; a
+        negative one counts as 0), which times the ground-pitch estimate's phases. Raises
+        ValueError for wrong array lengths.
         """
         q = _as_float_list(positions, _N_JOINTS, 'positions')
         dq = _as_float_list(velocities, _N_JOINTS, 'velocities')

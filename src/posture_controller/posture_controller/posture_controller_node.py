@@ -256,7 +256,7 @@ class PostureControllerNode(Node):
             return
         # the time since the previous state computed (as the harness: 0 for the first)
         tick = stamp_ns(joint_state.header.stamp)
-        dt_ns = 0 if self._computed_ns is None else max(0, tick - self._computed_ns)
+        dt_ns = 0 if self._computed_ns is None else tick - self._computed_ns
         self._computed_ns = tick
         torques = self.controller.compute(
             self._positions, self._velocities, self._targets, pitch, pitch_rate,

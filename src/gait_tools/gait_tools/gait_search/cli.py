@@ -145,13 +145,13 @@ def _settle_settings(args, scenarios: list[str] | None, stored: Mapping[str, Any
     return settings, conflicts
 
 
-
 def _held_cpg_words(runs) -> str:
     """For a controller-only study's preset: whose cpg_node section its trials ran."""
     source = next((run['warm_start_preset'] for run in runs if run.get('warm_start_preset')),
                   None)
     return (", its cpg_node section replaced by the warm-start preset's"
             + (f' ({source})' if source else '') + ', held as it is')
+
 
 def main(argv=None) -> int:
     """Entry point of the gait_search CLI."""
