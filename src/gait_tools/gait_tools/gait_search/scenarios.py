@@ -229,6 +229,11 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
              timing=LoopTiming(control_period_s=0.005, latency_s=0.005)),
     Scenario('level_stiff8', TerrainSpec(),
              model=ModelError(ground_stiffness=8 * _THESIS_STIFFNESS)),
+    # The same ground with 1e-4 rad of IMU noise, a draw of the chaotic walk that the envelope's
+    # run (no noise) does not make: on it the feet bounce (stance phases of 5-30 ms).
+    *(Scenario(f'level_stiff8_noisy_s{seed}', TerrainSpec(), timing=LoopTiming(seed=seed),
+               model=ModelError(ground_stiffness=8 * _THESIS_STIFFNESS, imu_noise_rad=1e-4))
+      for seed in (11, 12)),
     Scenario('level_soft', TerrainSpec(),
              model=ModelError(ground_stiffness=0.5 * _THESIS_STIFFNESS)),
     *(random_world(k) for k in range(RANDOM_WORLDS)),
@@ -244,7 +249,8 @@ at another phase of the gait, with more speed), slope_down_up_40s 1 m for 40 s w
 search's duration (a slow downhill walker reaches the V after 20-25 s); slope_down_up_60s and
 slope_down_up_2m_60s are the V runs of the thesis page and of bench/walking_envelope.py (1 and
 2 m, 60 s), slope_down_up_noisy_s<seed> a 1.5 m V with 0.002 rad of IMU noise at seeds the
-envelope does not use (its noisy V runs are held out). <corner>_j<seed>: JITTERED_CORNERS with
+envelope does not use (its noisy V runs are held out), level_stiff8_noisy_s<seed> the stiffest
+ground with 1e-4 rad of IMU noise at such seeds. <corner>_j<seed>: JITTERED_CORNERS with
 the jitter drawn at other seeds (JITTER_SEEDS).
 The pushes come at different times so no phase of the gait is singled out."""
 
