@@ -315,12 +315,12 @@ def test_ground_estimate_ignores_bounces_and_is_bounded():
     from posture_controller.controller import (
         DEFAULT_STEP_NS, GROUND_PITCH_LIMIT, GROUND_PITCH_MIN_PHASE_NS, GroundPitchEstimate,
     )
-    GROUND_PITCH_MIN_PHASE_STEPS = GROUND_PITCH_MIN_PHASE_NS // DEFAULT_STEP_NS
+    min_phase_steps = GROUND_PITCH_MIN_PHASE_NS // DEFAULT_STEP_NS   # 50 at 1 ms
     estimate = GroundPitchEstimate(adaptation=1.0)
-    single_support(estimate, GROUND_PITCH_MIN_PHASE_STEPS - 1, 0.3, 'left')
+    single_support(estimate, min_phase_steps - 1, 0.3, 'left')
     estimate.update(True, True, 0.0, 0.0)
     assert estimate.value == 0.0                      # too short: a bounce
-    single_support(estimate, GROUND_PITCH_MIN_PHASE_STEPS, 2.0, 'left')
+    single_support(estimate, min_phase_steps, 2.0, 'left')
     estimate.update(False, False, 0.0, 0.0)
     assert estimate.value == GROUND_PITCH_LIMIT       # a foot tipped 2 rad is not ground
     estimate.reset()
