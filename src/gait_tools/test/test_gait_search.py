@@ -30,7 +30,8 @@ from gait_tools.gait_search.space import (SEARCH_SPACE, SEARCH_SPACE_BY_NAME, ap
                                           cpg_from_search_point, pd_gains, pd_inertias, pd_point,
                                           nominal_preset, preset_overrides, search_base,
                                           search_point_from_preset)
-from gait_tools.gait_search.study import CMAES_SIGMA0, cmaes_start, make_sampler, study_runs
+from gait_tools.gait_search.study import (CMAES_SIGMA0, cmaes_start, describe_runs, make_sampler,
+                                          study_runs)
 from gait_tools.harness import ClosedLoop, load_preset
 from posture_controller.parameters import SPECS_BY_NAME as CONTROLLER_SPECS
 
@@ -547,6 +548,23 @@ def test_a_resumed_study_goes_on_with_its_last_runs_sampler(tmp_path):
     assert gait_search.main(TINY + local + ['--sampler', 'random']) == 0
     runs = study_runs(optuna.load_study(study_name='local', storage=storage))
     assert [run['sampler'] for run in runs] == ['cmaes', 'cmaes', 'random']
+
+
+def test_random_startup_trials_default_to_the_samplers_own(tmp_path):
+    optuna = _optuna()
+    storage = f'sqlite:///{tmp_path / "study.db"}'
+    tiny = [a for a in TINY if a not in ('--startup-trials', '2')]
+    local = ['--storage', storage, '--study', 'local', '--trials', '1']
+    # CMA-ES searches from the warm-start point at once; TPE first draws 40 at random
+    assert gait_search.main(tiny + local + ['--sampler', 'cmaes', '--search-only',
+                                            'uphill_hip_flexion_gain',
+                                            '--warm-start-preset', 'default']) == 0
+    assert gait_search.main(tiny + local + ['--sampler', 'tpe']) == 0
+    assert gait_search.main(tiny + local + ['--sampler', 'tpe', '--startup-trials', '5']) == 0
+    study = optuna.load_study(study_name='local', storage=storage)
+    assert [run['startup_trials'] for run in study_runs(study)] == [1, 40, 5]
+    history = '\n'.join(describe_runs(storage, 'local'))
+    assert 'cmaes (1 random trials per worker first)' in history
 
 
 def test_a_cmaes_sampler_with_a_start_point_prints_no_deprecation_warning():

@@ -34,6 +34,10 @@ DEFAULT_BASE = 'thesis'
 DEFAULT_DURATION_S = 10.0
 DEFAULT_MODEL = MATSUOKA.model
 DEFAULT_SAMPLER = 'tpe'
+STARTUP_TRIALS = {'tpe': 40, 'cmaes': 1, 'random': 0}
+"""--startup-trials when not given, per sampler: TPE models the results after 40 random trials
+per worker; CMA-ES is a local search from the warm-start point, so it starts there at once
+(with 40, a study's first 40 trials per worker were random draws over the whole space)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -68,8 +72,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="optuna sampler (new study: tpe; resumed: its last run's; "
                              "'cmaes' starts at the warm-start point: a local search around a "
                              'walking gait)')
-    parser.add_argument('--startup-trials', type=int, default=40,
-                        help='random trials per worker before TPE models the results (40)')
+    parser.add_argument('--startup-trials', type=int, default=None,
+                        help='random trials per worker before the sampler models the results '
+                        '(TPE: 40, CMA-ES: 1)')
     parser.add_argument('--warm-start', default=None, metavar='STUDY',
                         help='a new study first tries the best --warm-start-trials points of '
                         'this other study (same storage), clipped into the current ranges')
@@ -104,7 +109,7 @@ def _check_args(parser, args) -> list[str]:
     if args.duration is not None and not (math.isfinite(args.duration)
                                           and 0 < args.duration <= 600):
         parser.error(f'--duration={args.duration} s out of range (0, 600]')
-    if args.startup_trials < 0:
+    if args.startup_trials is not None and args.startup_trials < 0:
         parser.error(f'--startup-trials={args.startup_trials} must be >= 0')
     if args.trial is not None and (args.out is None or args.trials != 0):
         parser.error('--trial N writes a chosen trial: use it with --out and --trials 0')
@@ -164,7 +169,7 @@ def main(argv=None) -> int:
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
-        make_sampler(args.sampler or DEFAULT_SAMPLER, args.seed, args.startup_trials)
+        make_sampler(args.sampler or DEFAULT_SAMPLER, args.seed, args.startup_trials or 0)
         storage = make_storage(args.storage)
     except ValueError as exc:
         print(f'gait_search: error: {exc}', file=sys.stderr)
@@ -175,6 +180,8 @@ def main(argv=None) -> int:
     if args.sampler is None:   # a resumed study goes on as its last run searched
         runs = study_runs(study)
         args.sampler = (runs[-1].get('sampler') if runs else None) or DEFAULT_SAMPLER
+    if args.startup_trials is None:
+        args.startup_trials = STARTUP_TRIALS[args.sampler]
     if args.trials == 0 and 'search_space_version' in study.user_attrs:
         # Only writing a preset: nothing is scored, so a study of an older search space is
         # fine (its trials' missing controller keys keep the base's values).
@@ -289,7 +296,8 @@ def main(argv=None) -> int:
     new_trials = sum(t.user_attrs.get('run') == run for t in study.trials)
     if new_trials > 0:
         record_run(study, run, {'command': command, 'seed': args.seed, 'jobs': args.jobs,
-                                'sampler': args.sampler, 'trials': new_trials,
+                                'sampler': args.sampler,
+                                'startup_trials': args.startup_trials, 'trials': new_trials,
                                 'started': started, 'wall_s': round(elapsed, 1),
                                 'finished': _now(),
                                 'warm_start': args.warm_start if done_before == 0 else None,

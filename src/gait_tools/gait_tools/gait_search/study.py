@@ -372,7 +372,10 @@ def describe_runs(storage, study_name: str, depth: int = 0) -> list[str]:
                  f"{settings['duration_s']} s):")
     for run in runs:
         lines.append(f"    {run['trials']} trials, {run['wall_s']:.0f} s wall, seed "
-                     f"{run['seed']}, {run['jobs']} jobs, {run['sampler']}, finished "
+                     f"{run['seed']}, {run['jobs']} jobs, {run['sampler']}"
+                     + (f" ({run['startup_trials']} random trials per worker first)"
+                        if run.get('startup_trials') is not None else '')
+                     + f", finished "
                      f"{run['finished']}" + (f", warm start from {run['warm_start']!r}"
                                              if run.get('warm_start') else '')
                      + (f", warm start from preset {run['warm_start_preset']!r}"
