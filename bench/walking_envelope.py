@@ -38,6 +38,11 @@ of jitter on top of its own; --target-lag-periods N every case (the thesis prese
 with the controller answering each state with the CPG targets of N states before (1: the
 pipelined sync loop, scripts/walk --target-lag-periods 1).
 
+Each section counts the runs without a fall; on level and uneven ground also those walking
+(no fall and a mean speed of at least WALKING_MPS, 0.10 m/s: standing or stepping in place is
+not a fall but is not walking), and on the V those that cross (walk up at least 0.2 m of the
+upslope, gait_search's `climbed`).
+
 Each run is exactly one gait_eval invocation (the command is printed with it), here composed
 in process (gait_tools.harness) and spread over --jobs processes. Not a unit test: about
 20 minutes of CPU (--quick: a smaller set for a first look).
@@ -57,6 +62,7 @@ from biped_sim.actuators import NAMED_SETS, load_actuators
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.speed import TABLE_PREFIX
+from gait_tools.gait_search.scoring import climbed
 from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools.robot_timing import (LATENCY_RANGE_S, TARGET_LAG_RANGE_PERIODS, LoopTiming,
                                      ModelError)
@@ -65,6 +71,9 @@ from node_support.cli import ArgumentParser, integer, number, unwritable_folder
 from posture_controller.parameters import slope_term_ablations
 
 THESIS_STIFFNESS = ModelError().ground_stiffness
+WALKING_MPS = 0.10
+"""Mean speed from which a run without a fall counts as walking, not standing or stepping in
+place (the level-ground target's floor)."""
 CPG, CONTROLLER = 'cpg_node', 'posture_controller_node'
 
 PUSH_TIMES_S = (10.0, 10.13, 10.27, 10.4)
@@ -277,6 +286,18 @@ def _upslope_slower(r: dict) -> bool:
     return f_down is not None and f_up is not None and 0 < f_up < f_down
 
 
+def _walking(rows) -> int:
+    """How many runs walked: no fall, at WALKING_MPS or faster."""
+    return sum(not r['fell'] and r['mean_speed_mps'] >= WALKING_MPS for r in rows)
+
+
+def _crosses(r: dict) -> bool:
+    """Whether a slope_down_up run walked up the upslope without a fall (gait_search's
+    `climbed`: stepping in place at its foot does not count)."""
+    segments = {s['name']: s for s in r['segments'] or []}
+    return not r['fell'] and climbed(segments.get('up', {}))
+
+
 def _v_line(r: dict) -> str:
     """A slope_down_up run's rhythm and speed on each slope (thesis Fig. 5.17/5.18)."""
     segments = {s['name']: s for s in r['segments'] or []}
@@ -284,6 +305,8 @@ def _v_line(r: dict) -> str:
     f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
     lower = _upslope_slower(r)
     fell = f"fell at {r['fall_time_s']:.1f} s" if r['fell'] else 'no fall'
+    if not r['fell']:
+        fell += ', crosses' if _crosses(r) else ', does not cross'
     return (f"{fell}; down CPG {_f(f_down, 2)} Hz at {_f(down.get('mean_speed_mps'))} m/s "
             f"({_f(down.get('duration_s'), 1)} s), up CPG {_f(f_up, 2)} Hz at "
             f"{_f(up.get('mean_speed_mps'))} m/s ({_f(up.get('duration_s'), 1)} s); upslope "
@@ -310,9 +333,9 @@ def report(results: list[dict]) -> str:
     if level:
         r = level[0]
         ok = (not r['fell'] and r['stride_cv'] is not None and r['stride_cv'] < 0.05
-              and r['mean_speed_mps'] >= 0.10)
+              and r['mean_speed_mps'] >= WALKING_MPS)
         out += [f"## Level ground ({r['case']['duration_s']:g} s)", HEADER, _row(r),
-                f"targets (no fall, stride_cv < 0.05, speed >= 0.10 m/s): "
+                f"targets (no fall, stride_cv < 0.05, speed >= {WALKING_MPS:.2f} m/s): "
                 f"{'met' if ok else 'NOT met'}", '']
     sdu = by_group.get('slope_down_up', [])
     if sdu:
@@ -322,6 +345,7 @@ def report(results: list[dict]) -> str:
         out += _v_section(f'The same V with {V_NOISE_RAD:g} rad of IMU noise, seeds '
                           f"{', '.join(str(k) for k in V_NOISE_SEEDS)}: "
                           f"{sum(not r['fell'] for r in noisy)}/{len(noisy)} without a fall, "
+                          f"{sum(_crosses(r) for r in noisy)} crossing, "
                           f"{sum(_upslope_slower(r) for r in noisy)} with the upslope CPG "
                           'slower', noisy)
     ablation = by_group.get('ablation', [])
@@ -336,7 +360,9 @@ def report(results: list[dict]) -> str:
         rows = by_group.get(group, [])
         if rows:
             survived = sum(not r['fell'] for r in rows)
-            out += [f'## {title}: {survived}/{len(rows)} without a fall', HEADER]
+            walking = ('' if group == 'slope'   # a walk up 10 deg is slower than level ground's
+                       else f', {_walking(rows)} walking (>= {WALKING_MPS:.2f} m/s)')
+            out += [f'## {title}: {survived}/{len(rows)} without a fall{walking}', HEADER]
             out += [_row(r) for r in rows]
             out.append('')
     actuated = by_group.get('actuated', [])
@@ -378,10 +404,11 @@ def _actuated_section(ideal: list[dict], actuated: list[dict]) -> list[str]:
         (name, {r['case']['label']: r for r in actuated if r['case']['actuators'] == name})
         for name in sets]
     labels = list(dict.fromkeys(r['case']['label'] for r in ideal + actuated))
-    counts = ', '.join(f"{name} {sum(not r['fell'] for r in rows.values())}/{len(rows)}"
-                       for name, rows in columns)
+    counts = ', '.join(f"{name} {sum(not r['fell'] for r in rows.values())}/{len(rows)} "
+                       f"({_walking(rows.values())} walking)" for name, rows in columns)
     out = [f"## The same with a robot's actuators (result, mean speed): {counts} without a "
-           'fall', '| run | ' + ' | '.join(name for name, _ in columns) + ' |',
+           f'fall (walking: >= {WALKING_MPS:.2f} m/s)',
+           '| run | ' + ' | '.join(name for name, _ in columns) + ' |',
            '|---|' + '---|' * len(columns)]
     out += [f'| {label} | ' + ' | '.join(_cell(rows.get(label)) for _, rows in columns) + ' |'
             for label in labels]
