@@ -564,7 +564,7 @@ def test_random_startup_trials_default_to_the_samplers_own(tmp_path):
     study = optuna.load_study(study_name='local', storage=storage)
     assert [run['startup_trials'] for run in study_runs(study)] == [1, 40, 5]
     history = '\n'.join(describe_runs(storage, 'local'))
-    assert 'cmaes (1 random trials per worker first)' in history
+    assert 'cmaes (1 random trials first)' in history
 
 
 def test_a_cmaes_sampler_with_a_start_point_prints_no_deprecation_warning():

@@ -35,9 +35,10 @@ DEFAULT_DURATION_S = 10.0
 DEFAULT_MODEL = MATSUOKA.model
 DEFAULT_SAMPLER = 'tpe'
 STARTUP_TRIALS = {'tpe': 40, 'cmaes': 1, 'random': 0}
-"""--startup-trials when not given, per sampler: TPE models the results after 40 random trials
-per worker; CMA-ES is a local search from the warm-start point, so it starts there at once
-(with 40, a study's first 40 trials per worker were random draws over the whole space)."""
+"""--startup-trials when not given, per sampler: TPE models the results once the study has 40
+finished trials, drawn at random before; CMA-ES is a local search from the warm-start point, so
+it starts there at once (with 40, a study's first 40 trials were random draws over the whole
+space)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -73,8 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
                              "'cmaes' starts at the warm-start point: a local search around a "
                              'walking gait)')
     parser.add_argument('--startup-trials', type=int, default=None,
-                        help='random trials per worker before the sampler models the results '
-                        '(TPE: 40, CMA-ES: 1)')
+                        help='trials of the study drawn at random before the sampler models '
+                        'the results (TPE: 40, CMA-ES: 1)')
     parser.add_argument('--warm-start', default=None, metavar='STUDY',
                         help='a new study first tries the best --warm-start-trials points of '
                         'this other study (same storage), clipped into the current ranges')

@@ -373,7 +373,7 @@ def describe_runs(storage, study_name: str, depth: int = 0) -> list[str]:
     for run in runs:
         lines.append(f"    {run['trials']} trials, {run['wall_s']:.0f} s wall, seed "
                      f"{run['seed']}, {run['jobs']} jobs, {run['sampler']}"
-                     + (f" ({run['startup_trials']} random trials per worker first)"
+                     + (f" ({run['startup_trials']} random trials first)"
                         if run.get('startup_trials') is not None else '')
                      + f", finished "
                      f"{run['finished']}" + (f", warm start from {run['warm_start']!r}"
