@@ -62,7 +62,7 @@ from biped_sim.actuators import NAMED_SETS, load_actuators
 from biped_sim.terrain import TerrainSpec
 from cpg_generator.conditions import OscillationConditionWarning
 from cpg_generator.speed import TABLE_PREFIX
-from gait_tools.gait_search.scoring import climbed
+from gait_tools.gait_search.scoring import climbed, v_segments
 from gait_tools.harness import ClosedLoop, Push, load_preset
 from gait_tools.robot_timing import (LATENCY_RANGE_S, TARGET_LAG_RANGE_PERIODS, LoopTiming,
                                      ModelError)
@@ -280,9 +280,7 @@ def _row(r: dict) -> str:
 
 def _upslope_slower(r: dict) -> bool:
     """Whether a slope_down_up run's CPG ran slower on the upslope (thesis Fig. 5.18)."""
-    segments = {s['name']: s for s in r['segments'] or []}
-    f_down = segments.get('down', {}).get('cpg_frequency_hz')
-    f_up = segments.get('up', {}).get('cpg_frequency_hz')
+    f_down, f_up = (s.get('cpg_frequency_hz') for s in v_segments(r))
     return f_down is not None and f_up is not None and 0 < f_up < f_down
 
 
@@ -294,14 +292,12 @@ def _walking(rows) -> int:
 def _crosses(r: dict) -> bool:
     """Whether a slope_down_up run walked up the upslope without a fall (gait_search's
     `climbed`: stepping in place at its foot does not count)."""
-    segments = {s['name']: s for s in r['segments'] or []}
-    return not r['fell'] and climbed(segments.get('up', {}))
+    return not r['fell'] and climbed(v_segments(r)[1])
 
 
 def _v_line(r: dict) -> str:
     """A slope_down_up run's rhythm and speed on each slope (thesis Fig. 5.17/5.18)."""
-    segments = {s['name']: s for s in r['segments'] or []}
-    down, up = segments.get('down', {}), segments.get('up', {})
+    down, up = v_segments(r)
     f_down, f_up = down.get('cpg_frequency_hz'), up.get('cpg_frequency_hz')
     lower = _upslope_slower(r)
     fell = f"fell at {r['fall_time_s']:.1f} s" if r['fell'] else 'no fall'

@@ -83,7 +83,8 @@ def climbed(up: Mapping[str, Any]) -> bool:
     return speed >= GATE_SPEED_MPS and speed * duration >= CLIMB_M
 
 
-def _v_segments(result: Mapping[str, Any]) -> tuple[Mapping[str, Any], Mapping[str, Any]]:
+def v_segments(result: Mapping[str, Any]) -> tuple[Mapping[str, Any], Mapping[str, Any]]:
+    """A V run's downslope and upslope segments (metrics' segments; {} where missing)."""
     segments = {s['name']: s for s in result.get('segments') or []}
     return segments.get('down', {}), segments.get('up', {})
 
@@ -111,7 +112,7 @@ def slope_rhythm_term(result: Mapping[str, Any]) -> float:
     short of the upslope or stands on it) earns nothing: stopping before the V must not pay.
     0 on terrains without segments. Never negative, so a walk still scores above any fall.
     """
-    down, up = (s.get('cpg_frequency_hz') for s in _v_segments(result))
+    down, up = (s.get('cpg_frequency_hz') for s in v_segments(result))
     if not down or not up:
         return 0.0
     return _shift_term(SLOPE_RHYTHM_WEIGHT, down, up, SLOPE_RHYTHM_SHIFT)
@@ -130,7 +131,7 @@ def slope_speed_term(result: Mapping[str, Any]) -> float:
     (climbed) earns any: stalling or standing on the upslope, the slowest climb of all, must
     not pay. 0 on terrains without segments; never negative.
     """
-    down, up = _v_segments(result)
+    down, up = v_segments(result)
     if not climbed(up) or not down.get('mean_speed_mps'):
         return 0.0
     return _shift_term(SLOPE_SPEED_WEIGHT, down['mean_speed_mps'], up['mean_speed_mps'],
