@@ -11,6 +11,8 @@
 #     gait above.
 # Its slope terms (posture_controller_node, below): searched again later, so that on the 10 deg V
 #     the CPG and the walk slow on the upslope (thesis Fig. 5.17/5.18).
+# Its CPG feedback gains at the nominal row, hip_kd, knee_kd and slope terms: searched again
+#     later, scored on late commands and stiff ground as well as the V.
 # The command, the rollouts it was scored on and the search runs behind it: default.history.txt.
 
 cpg_node:
@@ -23,9 +25,6 @@ cpg_node:
     w_left_right: 2.151                  # searched [0.25, 4]; base 2.0
     w_knee_left_right: 0.0               # fixed by gait_search; base 0.0
     adaptation_source: output            # fixed by gait_search; base output
-    feedback_hip_velocity_gain: 0.1276   # [s] searched [0, 0.3]; base 0.2
-    feedback_knee_position_gain: 0.4372  # searched [0, 2]; base 0.5
-    feedback_knee_velocity_gain: 0.2501  # [s] searched [0, 0.3]; base 0.5
     integration_max_step: 0.002          # [s] base 0.002
     speed: 0.149                         # [m/s] nominal: the gait above, the table's row at 0.149
     max_acceleration: 0.2                # [m/s^2] the commanded speed is ramped at this
@@ -35,6 +34,8 @@ cpg_node:
     # = adaptation_time_ratio * tau_membrane, the output gains from the probe's amplitudes, the
     # output offsets and feedback_hip_position_gain searched, the standing angles = the offsets
     # (thesis base: tau 0.15, tau' 0.1, gains 1, offsets 0, standing angles 0, K_hp 0.2).
+    # K_hd, K_kp, K_kd (feedback_*_velocity/knee_position_gain): rt12's in every row but the
+    # nominal one, searched again there (default.history.txt, fourth part; eq. 5.8-5.9).
     gait_table:
       speed:                      [     0.0,     0.05,      0.1,    0.149,      0.2,     0.25,      0.3]  # [m/s]
       tau_membrane:               [ 0.05812,  0.06751,  0.05812,  0.05812,  0.05679,   0.0555,  0.05423]  # [s]
@@ -46,13 +47,16 @@ cpg_node:
       standing_hip_angle:         [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1852,  -0.1808,  -0.1764]  # [rad]
       standing_knee_angle:        [  0.3186,   0.3186,   0.3186,   0.3186,   0.3283,    0.338,   0.3477]  # [rad]
       feedback_hip_position_gain: [   2.834,    2.418,    2.834,    2.834,    2.597,    2.379,     2.18]
+      feedback_hip_velocity_gain: [  0.1276,   0.1276,   0.1276,   0.1393,   0.1276,   0.1276,   0.1276]  # [s]
+      feedback_knee_position_gain: [  0.4372,   0.4372,   0.4372,   0.2728,   0.4372,   0.4372,   0.4372]
+      feedback_knee_velocity_gain: [  0.2501,   0.2501,   0.2501,   0.1606,   0.2501,   0.2501,   0.2501]  # [s]
 
 posture_controller_node:
   ros__parameters:
     hip_kp: 5.613                        # [N m/rad] derived: I w^2, w = hip_bandwidth (pd_gains); base 300.0
-    hip_kd: 0.3013                       # [N m s/rad] derived: 2 zeta I w, zeta = hip_damping_ratio; base 10.0
+    hip_kd: 0.4505                       # [N m s/rad] derived: 2 zeta I w, zeta = hip_damping_ratio; base 10.0
     knee_kp: 8.961                       # [N m/rad] derived: I w^2, w = knee_bandwidth (pd_gains); base 20.0
-    knee_kd: 0.212                       # [N m s/rad] derived: 2 zeta I w, zeta = knee_damping_ratio; base 0.5
+    knee_kd: 0.2174                      # [N m s/rad] derived: 2 zeta I w, zeta = knee_damping_ratio; base 0.5
     ankle_kp: 3.714                      # [N m/rad] derived: I w^2, w = ankle_bandwidth (pd_gains); base 50.0
     ankle_kd: 0.04338                    # [N m s/rad] derived: 2 zeta I w, zeta = ankle_damping_ratio; base 1.0
     ankle_trunk_kp: 10.14                # [N m/rad] searched [0, 60]; base 25.0
@@ -64,9 +68,9 @@ posture_controller_node:
     # The slope terms: searched again (study v15slope, search space v15; default.history.txt,
     # third part), the rest held: rt12's values were 0.163, 0.1407, 1.952, 1.65 and no
     # downhill term.
-    ground_pitch_adaptation: 0.1509      # [1 (per step)] searched [0, 1]; not in base
-    slope_lean_gain: 0.08575             # [rad/rad] searched [0, 1.5]; not in base
-    uphill_hip_flexion_gain: 2.399       # [rad/rad] searched [0, 3]; not in base
-    uphill_knee_flexion_gain: 1.225      # [rad/rad] searched [0, 3]; not in base
-    downhill_knee_flexion_gain: 1.144    # [rad/rad] searched [0, 2]; not in base
+    ground_pitch_adaptation: 0.2289      # [1 (per step)] searched [0, 1]; not in base
+    slope_lean_gain: 0.02671             # [rad/rad] searched [0, 1.5]; not in base
+    uphill_hip_flexion_gain: 2.119       # [rad/rad] searched [0, 3]; not in base
+    uphill_knee_flexion_gain: 1.505      # [rad/rad] searched [0, 3]; not in base
+    downhill_knee_flexion_gain: 1.061    # [rad/rad] searched [0, 2]; not in base
     heading_gain: 0.3613                 # [rad/rad] searched [0, 0.5]; not in base
