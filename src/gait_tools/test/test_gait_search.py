@@ -672,6 +672,25 @@ def test_a_gait_table_point_makes_a_table_around_the_base_and_maps_back():
     assert result['command_segments'][0]['commanded_mps'] == nominal['speed']
 
 
+def test_a_gait_table_point_keeps_the_columns_of_the_base_table_it_does_not_search():
+    """The default's table varies K_hd, K_kp, K_kd beyond the searched columns (the nominal
+    row's own, the rest of the rows another): a table search keeps them row by row, rather
+    than the nominal row's values in every row."""
+    from cpg_generator.speed import table_from_values
+    from gait_tools.gait_search.space import GAIT_TABLE
+    base = search_base(load_preset('default'))
+    base_table = table_from_values(base['cpg_node'], 'matsuoka')
+    preset = apply_overrides(base, GAIT_TABLE.overrides(GAIT_TABLE.point_of(base), base))
+    table = table_from_values(preset['cpg_node'], 'matsuoka')
+    assert table.speeds == base_table.speeds
+    for name in ('feedback_hip_velocity_gain', 'feedback_knee_position_gain',
+                 'feedback_knee_velocity_gain'):
+        assert name not in preset['cpg_node']                  # a column, not a plain value
+        assert [table.row(v)[name] for v in table.speeds] == pytest.approx(
+            [base_table.row(v)[name] for v in table.speeds]), name
+    assert len({base_table.row(v)['feedback_knee_velocity_gain'] for v in table.speeds}) == 2
+
+
 def test_speed_tracking_scores_every_segment_and_ranks_falls_below():
     from gait_tools.gait_search.scoring import speed_tracking_score
 

@@ -646,20 +646,38 @@ def search_base(preset: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, 
     return {node: dict(preset[node]) for node in (CPG, CONTROLLER) if node in preset}
 
 
+def _other_table_columns(base_cpg: Mapping[str, Any], table_cpg: Mapping[str, Any]
+                         ) -> dict[str, list[float]]:
+    """The columns of `base_cpg`'s gait table that the gait table of `table_cpg` does not
+    hold, read at its speeds (none when the base has no table): a table search keeps, row by
+    row, what the base's table varies beyond the searched columns."""
+    table = table_from_values(base_cpg, base_cpg.get('model', 'matsuoka'))
+    if table is None:
+        return {}
+    speeds = table_cpg[TABLE_PREFIX + 'speed']
+    rows = [table.row(speed) for speed in speeds]
+    return {TABLE_PREFIX + name: [row[name] for row in rows] for name in rows[0]
+            if TABLE_PREFIX + name not in table_cpg}
+
+
 def apply_overrides(base: Mapping[str, Mapping[str, Any]],
                     overrides: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
     """A deep copy of preset `base` with the `overrides` sections' keys replaced; a CPG of
     another model than the base's replaces the base's CPG section (none of its values are
     the new model's). CPG overrides act on the base's nominal gait: a base's gait table is
     replaced by its row at the base's speed (cpg_generator.speed.nominal_values), and a gait
-    table among the overrides takes the place of the plain values of its columns."""
+    table among the overrides takes the place of the plain values of its columns; the base
+    table's other columns stay columns, read at the overriding table's speeds."""
     preset = {node: dict(section) for node, section in copy.deepcopy(dict(base)).items()}
     for node, section in overrides.items():
         if (node == CPG and 'model' in section
                 and section['model'] != preset.get(CPG, {}).get('model', 'matsuoka')):
             preset[CPG] = {}
         if node == CPG and section:   # the base's gait table gives way to its nominal gait
-            preset[CPG] = nominal_values(preset.get(CPG, {}))
+            base_cpg = preset.get(CPG, {})
+            preset[CPG] = nominal_values(base_cpg)
+            if section.get(TABLE_PREFIX + 'speed'):
+                preset[CPG].update(_other_table_columns(base_cpg, section))
         preset.setdefault(node, {}).update(section)
     cpg = preset.get(CPG, {})
     for name in TABLE_COLUMNS:   # an overriding gait table holds its columns' values
