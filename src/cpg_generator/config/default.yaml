@@ -36,17 +36,18 @@ cpg_node:
     # (thesis base: tau 0.15, tau' 0.1, gains 1, offsets 0, standing angles 0, K_hp 0.2).
     # K_hd, K_kp, K_kd (feedback_*_velocity/knee_position_gain): rt12's in every row but the
     # nominal one, searched again there (default.history.txt, fourth part; eq. 5.8-5.9).
+    # The rows 0.20-0.30: searched again with the hip damping of now (fifth part).
     gait_table:
       speed:                      [     0.0,     0.05,      0.1,    0.149,      0.2,     0.25,      0.3]  # [m/s]
-      tau_membrane:               [ 0.05812,  0.06751,  0.05812,  0.05812,  0.05679,   0.0555,  0.05423]  # [s]
-      tau_adaptation:             [  0.0654,  0.07597,   0.0654,   0.0654,   0.0639,  0.06245,  0.06102]  # [s]
-      output_gain_hip:            [     0.0,   0.5717,   0.8904,    1.272,    1.404,     1.55,    1.711]
-      output_gain_knee:           [     0.0,    0.647,   0.6778,   0.6778,    0.625,   0.5763,   0.5313]
-      output_offset_hip:          [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1852,  -0.1808,  -0.1764]  # [rad]
-      output_offset_knee:         [  0.3186,   0.3186,   0.3186,   0.3186,   0.3283,    0.338,   0.3477]  # [rad]
-      standing_hip_angle:         [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1852,  -0.1808,  -0.1764]  # [rad]
-      standing_knee_angle:        [  0.3186,   0.3186,   0.3186,   0.3186,   0.3283,    0.338,   0.3477]  # [rad]
-      feedback_hip_position_gain: [   2.834,    2.418,    2.834,    2.834,    2.597,    2.379,     2.18]
+      tau_membrane:               [ 0.05812,  0.06751,  0.05812,  0.05812,  0.05499,  0.05648,  0.04936]  # [s]
+      tau_adaptation:             [  0.0654,  0.07597,   0.0654,   0.0654,  0.06187,  0.06355,  0.05554]  # [s]
+      output_gain_hip:            [     0.0,   0.5717,   0.8904,    1.272,    1.658,     1.75,     2.04]
+      output_gain_knee:           [     0.0,    0.647,   0.6778,   0.6778,   0.6334,   0.4994,   0.4056]
+      output_offset_hip:          [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1781,  -0.1744,  -0.1767]  # [rad]
+      output_offset_knee:         [  0.3186,   0.3186,   0.3186,   0.3186,   0.3309,   0.3263,   0.3456]  # [rad]
+      standing_hip_angle:         [ -0.1896,  -0.2139,  -0.1896,  -0.1896,  -0.1781,  -0.1744,  -0.1767]  # [rad]
+      standing_knee_angle:        [  0.3186,   0.3186,   0.3186,   0.3186,   0.3309,   0.3263,   0.3456]  # [rad]
+      feedback_hip_position_gain: [   2.834,    2.418,    2.834,    2.834,    2.606,    2.504,    2.306]
       feedback_hip_velocity_gain: [  0.1276,   0.1276,   0.1276,   0.1393,   0.1276,   0.1276,   0.1276]  # [s]
       feedback_knee_position_gain: [  0.4372,   0.4372,   0.4372,   0.2728,   0.4372,   0.4372,   0.4372]
       feedback_knee_velocity_gain: [  0.2501,   0.2501,   0.2501,   0.1606,   0.2501,   0.2501,   0.2501]  # [s]
