@@ -132,7 +132,7 @@ def test_default_preset_walks_level_ground_in_the_realtime_graphs_timing():
 
 def test_the_mx28_preset_walks_on_its_servos_with_5_ms_of_latency():
     """The preset found on the MX-28 servos (biped_sim.actuators) walks there with 5 ms + 1 ms
-    of command latency on a 2 ms period, where the default with ideal sources steps in place
+    of command latency on a 2 ms period, where the default on those servos shuffles at 0.05 m/s
     (docs/robot_timing.md): the same checks as the default's."""
     from biped_sim.actuators import NAMED_SETS
     from gait_tools.robot_timing import ModelError
@@ -147,9 +147,9 @@ def test_the_mx28_preset_walks_on_its_servos_with_5_ms_of_latency():
 
 def test_the_latency5_preset_walks_with_5_ms_of_latency():
     """The preset searched for late commands walks level ground with 5 ms + 1 ms of command
-    latency on a 2 ms period, where the default steps in place (docs/robot_timing.md): the same
-    checks as the default's, over 20 s: with the latency its CPG runs fast for the first steps,
-    so over 10 s it counts 1.88 touchdowns per CPG cycle, over 20 s 1.94."""
+    latency on a 2 ms period (as the default now does too, less steadily: docs/robot_timing.md):
+    the same checks as the default's, over 20 s: with the latency its CPG runs fast for the
+    first steps, so over 10 s it counts 1.88 touchdowns per CPG cycle, over 20 s 1.94."""
     result = run_level(load_preset('latency5'), 2 * DURATION_S,
                        timing=LoopTiming(control_period_s=0.002, latency_s=0.005, jitter_s=0.001))
     faults = gait_faults(result)
